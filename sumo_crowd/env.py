@@ -5,10 +5,18 @@
     sumo_crowd/SharedSpace-v0  sumo_crowd/Crosswalk-v0  sumo_crowd/OncomingGroup-v0
     sumo_crowd/CircleCrossing-v0  sumo_crowd/MixedTraffic-v0
 
+and, for the ORCA world (needs the ``orca`` extra to run; the paper's CrowdNav testbed)::
+
+    sumo_crowd/OrcaMixed-v0  sumo_crowd/OrcaMixedBlind-v0  sumo_crowd/OrcaCircle-v0
+    sumo_crowd/OrcaOncomingGroup-v0
+
 (``gymnasium.make("sumo_crowd.env:sumo_crowd/Crosswalk-v0")`` imports and registers in one go.)
 
-* Actions: ``Discrete(25)``, the paper's action set (index = i_accel * 5 + i_yaw), or with
-  ``continuous=True`` a ``Box([-1, 1]^2)`` scaled onto the set's (accel, yaw) range.
+* Actions: ``Discrete(25)``, the scenario's action set (default the paper's; index = i_accel * 5 +
+  i_yaw), or with ``continuous=True`` a ``Box([-1, 1]^2)`` scaled onto the set's (accel, yaw) range.
+* The world comes from the scenario's name (:func:`sumo_crowd.worlds.find_world`): SUMO scenarios
+  use ``backend`` / ``gui``; other worlds build their own simulator. A collision is our geometry's
+  verdict or the world's own (``collision_message``, e.g. the ORCA protocol's between-steps check).
 * Observations: a ``Dict`` with ``robot`` [x, y, heading, speed], ``goal`` [x, y], ``agents``
   (max_agents, 6) rows [dx, dy, vx, vy, heading, is_vehicle] of the sensed agents nearest first
   (dx, dy relative to the robot), zero-padded, and ``mask`` (max_agents,) 1 where a row is real;
@@ -41,6 +49,10 @@ ENV_IDS = {
     "oncoming_group": "sumo_crowd/OncomingGroup-v0",
     "circle_crossing": "sumo_crowd/CircleCrossing-v0",
     "mixed_traffic": "sumo_crowd/MixedTraffic-v0",
+    "orca_mixed": "sumo_crowd/OrcaMixed-v0",
+    "orca_mixed_blind": "sumo_crowd/OrcaMixedBlind-v0",
+    "orca_circle": "sumo_crowd/OrcaCircle-v0",
+    "orca_oncoming_group": "sumo_crowd/OrcaOncomingGroup-v0",
 }
 AGENT_FEATURES = 6
 _POS_BOUND = 1.0e4
@@ -77,7 +89,7 @@ class SumoCrowdEnv(gym.Env):
         self.max_agents = int(max_agents)
         self.time_limit_s = time_limit_s
         self.collision_penalty, self.success_reward = float(collision_penalty), float(success_reward)
-        self.action_set = action_set or ActionSet()
+        self.action_set = action_set or getattr(self.scenario_spec, "action_set", None) or ActionSet()
         self._table = self.action_set.table
         if self.continuous:
             self.action_space = spaces.Box(-1.0, 1.0, shape=(2,), dtype=np.float32)
@@ -110,9 +122,9 @@ class SumoCrowdEnv(gym.Env):
         if self._spec_obj is None:
             spec = self.scenario
             if isinstance(spec, str):
-                from sumo_crowd.scenarios import get_scenario
+                from sumo_crowd.worlds import find_world
 
-                spec = get_scenario(spec)
+                spec = find_world(spec).make_scenario(spec)
             if self.time_limit_s is not None:
                 import dataclasses
 
@@ -122,9 +134,15 @@ class SumoCrowdEnv(gym.Env):
 
     def _simulator(self):
         if self._sim is None:
-            from sumo_crowd.sim import make_simulator
+            from sumo_crowd.worlds import get_world
 
-            self._sim = make_simulator(backend=self.backend, gui=self.gui)
+            world = get_world(getattr(self.scenario_spec, "sim", None) or "sumo")
+            if world.name == "sumo":
+                from sumo_crowd.sim import make_simulator
+
+                self._sim = make_simulator(backend=self.backend, gui=self.gui)
+            else:
+                self._sim = world.make_simulator(gui=self.gui)
         return self._sim
 
     def _to_action(self, action) -> Action:
@@ -207,7 +225,7 @@ class SumoCrowdEnv(gym.Env):
         self._last_distance = distance
         check = check_frame(frame, self._robot_spec)
         terminated = truncated = False
-        if check.collision:
+        if check.collision or getattr(sim, "collision_message", None):
             reward -= self.collision_penalty
             terminated = True
             info["outcome"] = "collision"

@@ -23,7 +23,8 @@ class Observer:
 
     Call :meth:`reset` at the start of an episode and :meth:`observe` once per control step, in
     order (every frame must be seen, including those where no planning happens, to keep histories).
-    With no robot in the run (NaN robot state) every agent is "sensed".
+    With no robot in the run (NaN robot state) every agent is "sensed". ``Frame.goal`` (privileged,
+    where the world knows it) becomes ``Observation.agent_goal`` for the sensed agents.
 
     Storage: each sample is written twice, at ring column ``c`` and ``c + H`` of a ``2H``-wide
     buffer, so the last H samples, oldest first, are always the contiguous slice ``[c+1, c+H+1)``.
@@ -118,6 +119,7 @@ class Observer:
         n = len(ids)
         rx, ry = float(robot[0]), float(robot[1])
         near = None
+        fgoal = getattr(frame, "goal", None)  # privileged agent goals, where the world knows them
         if n and math.isfinite(rx) and math.isfinite(ry):
             dx, dy = pos[:, 0] - rx, pos[:, 1] - ry
             near = dx * dx + dy * dy <= self._r2  # == ((pos - robot[:2]) ** 2).sum(axis=1), bit for bit
@@ -131,12 +133,14 @@ class Observer:
                 hist = self._buf[:n, window].copy()
             else:
                 hist = self._buf[rows, window]
+            agoal = None if fgoal is None else _copy(fgoal, _F64)
         else:
             sel = near.nonzero()[0]
             agent_ids = tuple(itertools.compress(ids, near.tolist()))
             kind, apos, vel = _take(frame.kind, sel, _I8), _take(pos, sel, _F64), _take(frame.vel, sel, _F64)
             heading, size = _take(frame.heading, sel, _F64), _take(frame.size, sel, _F64)
             hist = self._buf[sel if rows is self._last_rows else rows[sel], window]  # rows 0..n-1: rows[sel] == sel
+            agoal = None if fgoal is None else _take(fgoal, sel, _F64)
         return Observation(
             t=float(frame.t),
             robot=robot,
@@ -150,6 +154,7 @@ class Observer:
             agent_size=size if size.ndim == 2 else size.reshape(-1, 2),
             agent_history=hist,
             robot_spec=robot_spec if robot_spec is not None else _DEFAULT_SPEC,
+            agent_goal=agoal if agoal is None or agoal.ndim == 2 else agoal.reshape(-1, 2),
         )
 
     def history_of(self, agent_id: str) -> np.ndarray:

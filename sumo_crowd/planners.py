@@ -3,6 +3,7 @@
 World planners:
 
 * ``straight``: drive at the goal with no avoidance (:class:`planner.baselines.straight.StraightPlanner`);
+* ``straight-holonomic``: the same at full speed with holonomic actions (worlds that execute them: ORCA);
 * ``sumo-driver``: the robot is left to SUMO's own driver model on a route to the goal. It is not a
   planner that gets called: the episode starts the simulator with ``robot_mode="sumo"``.
 
@@ -27,7 +28,9 @@ from pathlib import Path
 from planner.types import Action, Observation, PlannerContext
 from sumo_crowd.errors import UserError
 
-WORLD_PLANNERS = ("straight", "sumo-driver")
+WORLD_PLANNERS = ("straight", "straight-holonomic", "sumo-driver")
+HOLONOMIC_PLANNERS = ("straight-holonomic",)
+"""Planners whose actions are holonomic (``planner.registry`` may list its own as HOLONOMIC_PLANNERS)."""
 RNN_PREFIX = "mcts-rnn"
 _PREDICTOR_CACHE: dict = {}
 
@@ -62,6 +65,13 @@ def planner_names() -> tuple[str, ...]:
     reg = _registry()
     extra = tuple(n for n in getattr(reg, "PLANNER_NAMES", ()) if n not in WORLD_PLANNERS) if reg else ()
     return WORLD_PLANNERS + extra
+
+
+def planner_action_kind(name: str) -> str:
+    """The kind of action planner ``name`` sends (without building it): "holonomic" or "unicycle"."""
+    reg = _registry()
+    holonomic = HOLONOMIC_PLANNERS + tuple(getattr(reg, "HOLONOMIC_PLANNERS", ()) if reg else ())
+    return "holonomic" if name in holonomic else "unicycle"
 
 
 def check_planner_name(name: str) -> None:
@@ -137,6 +147,10 @@ def make_planner(name: str, **options):
         from planner.baselines.straight import StraightPlanner
 
         return StraightPlanner(**options)
+    if name == "straight-holonomic":
+        from planner.baselines.straight import HolonomicStraightPlanner
+
+        return HolonomicStraightPlanner(**options)
     if name == "sumo-driver":
         return SumoDriver(**options)
     reg = _registry()

@@ -7,6 +7,7 @@ scenarios and says how to install it when it is run):
 ============  ==========================================================================================
 ``sumo``      Eclipse SUMO through libsumo or traci (the bundled scenarios, or a user's ``--scenario-file``)
 ``highway``   highway-env (``pip install -e '.[highway]'``)
+``orca``      ORCA crowds through RVO2 (``pip install -e '.[orca]'``): the paper's CrowdNav testbed
 ============  ==========================================================================================
 
 Scenario names are unique across worlds, so a command given only ``--scenario NAME`` finds its world
@@ -41,6 +42,8 @@ class World:
     requires: tuple[str, ...] = ()
     """Importable modules the simulator needs (checked before it is built)."""
     install_hint: str = ""
+    action_kinds: tuple[str, ...] = ("unicycle",)
+    """The kinds of :class:`~planner.types.Action` its simulator executes (its ``action_kinds``)."""
 
     def scenario_names(self) -> list[str]:
         return list(_load(self.scenario_names_ref)())
@@ -80,6 +83,12 @@ def _highway_simulator(backend: str | None = None, gui: bool = False):
     return HighwaySimulator(render_mode="human" if gui else None)
 
 
+def _orca_simulator(backend: str | None = None, gui: bool = False):
+    from sumo_crowd.sim.orca import OrcaSimulator
+
+    return OrcaSimulator(gui=gui)
+
+
 WORLDS: dict[str, World] = {
     w.name: w
     for w in (
@@ -90,6 +99,10 @@ WORLDS: dict[str, World] = {
               "sumo_crowd.sim.highway:highway_scenario_names", "sumo_crowd.sim.highway:make_highway_scenario",
               "sumo_crowd.worlds:_highway_simulator", requires=("highway_env",),
               install_hint="pip install -e '.[highway]'"),
+        World("orca", "ORCA crowds (RVO2 via pyrvo): the paper's CrowdNav testbed",
+              "sumo_crowd.sim.orca_scenes:orca_scenario_names", "sumo_crowd.sim.orca_scenes:make_orca_scenario",
+              "sumo_crowd.worlds:_orca_simulator", requires=("pyrvo",),
+              install_hint="pip install -e '.[orca]'", action_kinds=("unicycle", "holonomic")),
     )
 }
 

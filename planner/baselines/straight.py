@@ -5,6 +5,10 @@ error (so it turns toward the goal as fast as the set allows), and the speed cha
 brings the speed to a target: ``v_max`` far away, lower near the goal so it can stop there
 (``v = sqrt(2 * a * d)`` with the set's strongest deceleration ``a``) and while it still has to turn
 a lot (a slow robot turns on a tighter circle, so it does not orbit the goal).
+
+:class:`HolonomicStraightPlanner` (``straight-holonomic``) is the same baseline for worlds that execute
+holonomic actions (the ORCA testbed): velocity ``v_max`` straight at the goal from the first step (as
+CrowdNav's holonomic robots move), slowing only so as not to overshoot the goal.
 """
 
 from __future__ import annotations
@@ -12,7 +16,7 @@ from __future__ import annotations
 import numpy as np
 
 from planner.kinematics import wrap_angle
-from planner.types import Action, Observation, PlannerContext
+from planner.types import HOLONOMIC, Action, Observation, PlannerContext
 
 
 class StraightPlanner:
@@ -49,3 +53,25 @@ class StraightPlanner:
         self.last_info = {"distance": distance, "heading_error": error, "target_speed": v_target}
         return action
 
+
+
+class HolonomicStraightPlanner:
+    name = "straight-holonomic"
+    action_kind = HOLONOMIC
+
+    def __init__(self, **_ignored):
+        self.context = PlannerContext(goal=np.zeros(2))
+        self.last_info: dict = {}
+
+    def reset(self, context: PlannerContext, seed: int) -> None:
+        self.context = context
+        self.last_info = {}
+
+    def plan(self, obs: Observation) -> Action:
+        spec = self.context.robot_spec
+        d = np.asarray(obs.goal, dtype=float) - np.asarray(obs.robot[:2], dtype=float)
+        distance = float(np.hypot(d[0], d[1]))
+        speed = min(spec.v_max, distance / spec.dt)
+        v = d * (speed / distance) if distance > 1e-9 else np.zeros(2)
+        self.last_info = {"distance": distance, "speed": speed}
+        return Action.holonomic(v[0], v[1])

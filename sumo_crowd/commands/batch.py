@@ -117,12 +117,16 @@ def _scenario_info(spec, sim: str) -> dict:
     return info
 
 
-def resolve_planners(names: list[str] | None) -> list[str]:
-    from sumo_crowd.planners import planner_names
+def resolve_planners(names: list[str] | None, sim: str = "sumo") -> list[str]:
+    """The named planners (UserError on unknown ones); none named: every planner the world ``sim`` can
+    execute (a world without holonomic actions leaves out the holonomic planners)."""
+    from sumo_crowd.planners import planner_action_kind, planner_names
+    from sumo_crowd.worlds import get_world
 
     valid = list(planner_names())
     if names is None:
-        return valid
+        kinds = get_world(sim).action_kinds
+        return [n for n in valid if planner_action_kind(n) in kinds]
     bad = [n for n in names if n not in valid]
     if bad:
         raise UserError(f"unknown planner{'s' if len(bad) > 1 else ''} {', '.join(bad)}; valid planners: {', '.join(valid)}")
@@ -152,7 +156,7 @@ def config_from_args(args):
     if old is not None and scen_names is None and scenario_file is None:
         scen_names, scenario_file = list(old.scenarios), old.scenario_file
     names, specs, info = resolve_scenarios(scen_names, sim, scenario_file)
-    planners = resolve_planners(_split(args.planners) or (list(old.planners) if old else None))
+    planners = resolve_planners(_split(args.planners) or (list(old.planners) if old else None), sim)
     options = {}
     if args.budget_ms is not None:
         if args.budget_ms <= 0:

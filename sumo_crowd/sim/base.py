@@ -22,7 +22,9 @@ class Frame:
     t: seconds since start; step: control step index;
     robot: (4,) [x, y, heading, speed], NaN when the run has no robot;
     ids: N str; kind: (N,) int8 (planner.types.PEDESTRIAN / VEHICLE);
-    pos (N, 2), vel (N, 2), heading (N,), size (N, 2) [length, width].
+    pos (N, 2), vel (N, 2), heading (N,), size (N, 2) [length, width];
+    goal: (N, 2) each agent's true goal, or None where the world does not know it (PRIVILEGED: it
+    becomes ``Observation.agent_goal``; the ORCA world fills it).
     """
 
     t: float
@@ -34,6 +36,7 @@ class Frame:
     vel: np.ndarray
     heading: np.ndarray
     size: np.ndarray
+    goal: np.ndarray | None = None
 
 
 @runtime_checkable

@@ -49,3 +49,15 @@ def test_slows_down_near_goal():
     p.reset(PlannerContext(goal=np.array([1.0, 0.0])), seed=0)
     a = p.plan(obs_at([0, 0, 0, 2.0], [1.0, 0.0]))
     assert a.accel < 0
+
+
+def test_holonomic_straight_drives_at_full_speed_and_stops_at_the_goal():
+    from planner.baselines.straight import HolonomicStraightPlanner
+    from planner.types import RobotSpec
+
+    p = HolonomicStraightPlanner()
+    p.reset(PlannerContext(goal=np.array([3.0, 4.0]), robot_spec=RobotSpec.disc(0.3, 1.0, 0.25)), seed=0)
+    a = p.plan(obs_at([0, 0, 0, 0], [3.0, 4.0]))
+    assert a.kind == "holonomic" and np.allclose(a.velocity, [0.6, 0.8])
+    a = p.plan(obs_at([2.94, 3.92, 0, 1.0], [3.0, 4.0]))  # 0.1 m short: one step lands on the goal
+    assert np.allclose(np.multiply(a.velocity, 0.25), [0.06, 0.08])

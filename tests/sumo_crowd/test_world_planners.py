@@ -6,7 +6,7 @@ from sumo_crowd.planners import WORLD_PLANNERS, check_planner_name, make_planner
 
 def test_names_include_world_and_registry_planners():
     names = planner_names()
-    assert names[:2] == WORLD_PLANNERS
+    assert names[: len(WORLD_PLANNERS)] == WORLD_PLANNERS
     from planner import registry
 
     assert set(registry.PLANNER_NAMES) <= set(names)
@@ -21,3 +21,14 @@ def test_world_planners_built_and_unknown_lists_names():
     with pytest.raises(UserError):
         check_planner_name("warp-drive")
     check_planner_name("straight")
+
+
+def test_default_batch_planners_are_those_the_world_can_execute():
+    from sumo_crowd.commands.batch import resolve_planners
+    from sumo_crowd.planners import planner_action_kind
+
+    assert planner_action_kind("straight-holonomic") == "holonomic" and planner_action_kind("straight") == "unicycle"
+    assert make_planner("straight-holonomic").action_kind == "holonomic"
+    sumo, orca = resolve_planners(None, "sumo"), resolve_planners(None, "orca")
+    assert "straight-holonomic" not in sumo and "straight-holonomic" in orca and "straight" in sumo
+    assert resolve_planners(["straight-holonomic"], "sumo") == ["straight-holonomic"]  # named: refused at start
