@@ -17,6 +17,12 @@ car-sized approach offsets), highway-env's own IDM ego (``sumo-driver``) and ``s
 seeds are drawn at or above :data:`HIGHWAY_SEED_MIN`, so they never meet the small evaluation seeds
 (``0..N-1`` of ``benchmarks/highway_compare.py``) and are checked against the ``sumo-crowd batch``
 seeds of master seeds 0..9.
+
+``sim="orca"`` collects from the ORCA world (``sumo_crowd.sim.orca``, the paper's third dataset: ORCA
+humans that react to a visible robot): the exploratory policy drives a unicycle robot with the
+paper's action set, 0.25 s steps; episode seeds are drawn as for highway-env (at or above
+:data:`HIGHWAY_SEED_MIN`, never a ``sumo-crowd batch`` seed of master seeds 0..9), so no collected scene
+is an evaluation scene.
 """
 
 from __future__ import annotations
@@ -84,6 +90,8 @@ class ExploratoryPolicy:
 
 HIGHWAY_DRIVERS = ("explore", "sumo-driver", "straight")
 HIGHWAY_SEED_MIN = 1_000_000
+DISJOINT_SEED_WORLDS = ("highway", "orca")
+"""Worlds whose collection seeds avoid the evaluation seeds (their scenes are a function of the seed)."""
 # cars are 5 m x 2 m: pass 3-6 m beside one (centre to centre), not 0.8-2 m as beside a pedestrian
 HIGHWAY_APPROACH_OFFSET = (3.0, 6.0)
 
@@ -98,7 +106,7 @@ def _driver(name: str, sim: str):
 
 def _collection_seeds(seed: int, episodes: int, sim: str) -> list[int]:
     rng = np.random.default_rng(seed)
-    if sim != "highway":
+    if sim not in DISJOINT_SEED_WORLDS:
         return [int(s) for s in rng.integers(0, 2**31 - 1, size=episodes)]
     from sumo_crowd.batch import episode_seeds
 

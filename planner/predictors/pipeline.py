@@ -20,6 +20,7 @@ def prepare(data: list[str], dut_dir: str | os.PathLike | None = None, stride: i
     if len(win) == 0:
         raise ValueError(f"data {list(data)} holds no agent track long enough for 8 observed + 8 predicted steps")
     desc = {
+        "dt": step_seconds(tracks),
         "sources": sources,
         "episodes": int(tracks.episode.nunique()),
         "clips": int(len(set(win.clips))),
@@ -27,6 +28,17 @@ def prepare(data: list[str], dut_dir: str | os.PathLike | None = None, stride: i
         "hash": data_hash(tracks),
     }
     return win, desc
+
+
+def step_seconds(tracks) -> float:
+    """The tracks' control step (s): the median of ``t / step`` over rows past step 0 (0.2 s for SUMO
+    and VCI DUT tracks, 0.25 s for the ORCA world's); 0.2 when the tracks carry no times."""
+    if "t" not in tracks.columns or not len(tracks):
+        return 0.2
+    later = tracks[tracks["step"] > 0]
+    if not len(later):
+        return 0.2
+    return round(float(np.median(later["t"].to_numpy(float) / later["step"].to_numpy(float))), 6)
 
 
 def select(win: Windows, clips) -> Windows:
@@ -44,7 +56,8 @@ def train_checkpoint(data, lookahead, epochs, out, seed=0, split_seed=0, test_fo
     va = va.subset(va.robot_known(lookahead))
     if len(tr) == 0:
         raise ValueError("no training windows with the robot's positions known for this lookahead")
-    cfg = ModelConfig(lookahead=lookahead, hidden=hidden, embed=hidden, use_kind=use_kind, residual_cv=residual_cv)
+    cfg = ModelConfig(lookahead=lookahead, hidden=hidden, embed=hidden, use_kind=use_kind, residual_cv=residual_cv,
+                      dt=desc["dt"])
     tc = TrainConfig(epochs=epochs, batch_size=batch_size, lr=lr, patience=patience, rotate=rotate,
                      max_batches_per_epoch=max_batches, seed=seed, threads=threads)
     res = train(cfg, tr, va, tc, progress=progress)

@@ -2,7 +2,8 @@
 
 With ``--sim highway`` the ego of a highway-env scenario is driven in turn by the exploratory policy,
 highway-env's IDM ego (``sumo-driver``) and ``straight`` (``--drivers`` to change), with seeds
-disjoint from the evaluation seeds."""
+disjoint from the evaluation seeds. With ``--sim orca`` the exploratory policy drives the robot among ORCA
+humans (``--scenario orca_mixed``: the paper's ORCA dataset), seeds disjoint from the evaluation seeds too."""
 
 from __future__ import annotations
 
@@ -15,8 +16,9 @@ def register(subparsers) -> None:
     p = subparsers.add_parser("collect", help="collect predictor training tracks from SUMO or highway-env",
                               description=__doc__)
     p.add_argument("--scenario", required=True, metavar="NAME",
-                   help="a bundled scenario (see `sumo-crowd scenarios`), or a highway-env one with --sim highway")
-    p.add_argument("--sim", metavar="WORLD", default="sumo", help="the world: sumo (default), highway, ...")
+                   help="a bundled scenario (see `sumo-crowd scenarios`), e.g. a highway-env one with --sim highway, "
+                        "orca_mixed with --sim orca")
+    p.add_argument("--sim", metavar="WORLD", default="sumo", help="the world: sumo (default), highway, orca")
     p.add_argument("--drivers", metavar="A,B", default=None,
                    help="comma-separated ego drivers used in turn: explore and/or planner names "
                         "(default: explore; with --sim highway: explore,sumo-driver,straight)")
