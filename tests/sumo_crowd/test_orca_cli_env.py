@@ -45,23 +45,31 @@ def test_registered_orca_envs_pass_check_env(scenario):
     env.close()
 
 
-def test_simulate_and_batch_run_orca(tmp_path, capsys):
+def test_simulate_batch_and_fig4_run_orca(tmp_path, capsys):
+    from sumo_crowd.report.fig4 import main as fig4
+
     assert main(["simulate", "--scenario", "orca_circle", "--planner", "potential-field", "--seed", "1",
                  "--out", str(tmp_path / "sim"), "--quiet"]) == 0
     summary = json.loads((tmp_path / "sim" / "summary.json").read_text())
     assert summary["sim"] == "orca" and summary["n_agents"] == 10
     assert "orca_circle / potential-field / seed 1" in capsys.readouterr().out
     out = tmp_path / "batch"
-    assert main(["batch", "--scenarios", "orca_mixed,orca_mixed_blind", "--planners", "straight",
-                 "--episodes", "2", "--workers", "1", "--out", str(out), "--no-progress"]) == 0
+    assert main(["batch", "--scenarios", "orca_mixed_blind,orca_oncoming_group,orca_circle", "--planners",
+                 "straight,straight-holonomic", "--episodes", "1", "--workers", "1", "--out", str(out),
+                 "--no-progress"]) == 0
     df = pd.read_parquet(out / "episodes.parquet")
-    assert len(df) == 4 and set(df.sim) == {"orca"} and set(df.outcome) <= {"success", "collision", "timeout"}
+    assert len(df) == 6 and set(df.sim) == {"orca"} and set(df.outcome) <= {"success", "collision", "timeout"}
     base = pd.read_parquet(out / "baselines.parquet")
-    assert len(base) == 4 and set(base.planner) == {"_absent"}
-    # the same seed is the same scene with or without the robot, visible or blind
-    assert df.groupby("seed").n_agents.nunique().max() == 1
+    assert len(base) == 3 and set(base.planner) == {"_absent"}
+    assert df.groupby("scenario").n_agents.nunique().max() == 1  # one scene per seed for every planner
+    png = tmp_path / "fig4.png"
+    assert fig4([str(out), "--out", str(png)]) == 0
+    assert png.stat().st_size > 20_000
+    assert fig4([str(tmp_path), "--out", str(png)]) == 2  # not a results directory: one line, exit 2
+    assert "no manifest.json" in capsys.readouterr().err
 
 
 def test_orca_world_refuses_the_gui_clearly(capsys):
     assert main(["simulate", "--scenario", "orca_circle", "--gui", "--out", "/tmp/x-orca-gui"]) == 2
     assert "no GUI" in capsys.readouterr().err
+
