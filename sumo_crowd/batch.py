@@ -323,13 +323,15 @@ def _commit(res: ResultsDir, config: BatchConfig, task: Task, payload: dict) -> 
     res.write_row(task, make_row(task, config, payload))
 
 
-def _default_paired_fn():
-    """``(robot_tracks, absent_tracks) -> disturbance dict`` from :mod:`sumo_crowd.metrics`."""
+def _default_paired_fn(robot_shape: str = "rect"):
+    """``(robot_tracks, absent_tracks) -> disturbance dict`` from :mod:`sumo_crowd.metrics`, for a robot
+    of body ``robot_shape`` (the world's: a disc in the ORCA world)."""
     try:
         from sumo_crowd.metrics import disturbance_without_robot
     except ImportError:
         return None
-    return lambda robot_tracks, absent_tracks: disturbance_without_robot(absent_tracks, robot_tracks)
+    return lambda robot_tracks, absent_tracks: disturbance_without_robot(absent_tracks, robot_tracks,
+                                                                         robot_shape=robot_shape)
 
 
 def _absent_columns(res: ResultsDir, task: Task, row: dict, base: dict | None, paired_fn) -> dict:
@@ -351,7 +353,10 @@ def _absent_columns(res: ResultsDir, task: Task, row: dict, base: dict | None, p
 def finalize(res: ResultsDir, config: BatchConfig, *, paired_fn=None, ran: int = 0, skipped: int = 0,
              write_summary: bool = True) -> BatchResult:
     """Fill in robot-absent columns, rebuild ``episodes.parquet`` and ``baselines.parquet``."""
-    paired_fn = paired_fn or _default_paired_fn()
+    if paired_fn is None:
+        from sumo_crowd.worlds import get_world
+
+        paired_fn = _default_paired_fn(get_world(config.sim).robot_shape)
     rows, bases = [], []
     tasks = plan_tasks(config)
     baselines = {(t.scenario, t.seed): res.read_row(t) for t in tasks if t.absent}

@@ -44,6 +44,8 @@ class World:
     install_hint: str = ""
     action_kinds: tuple[str, ...] = ("unicycle",)
     """The kinds of :class:`~planner.types.Action` its simulator executes (its ``action_kinds``)."""
+    robot_shape: str = "rect"
+    """Its robot's ``RobotSpec.shape`` (for measures computed from tracks after the run)."""
 
     def scenario_names(self) -> list[str]:
         return list(_load(self.scenario_names_ref)())
@@ -102,7 +104,8 @@ WORLDS: dict[str, World] = {
         World("orca", "ORCA crowds (RVO2 via pyrvo): the paper's CrowdNav testbed",
               "sumo_crowd.sim.orca_scenes:orca_scenario_names", "sumo_crowd.sim.orca_scenes:make_orca_scenario",
               "sumo_crowd.worlds:_orca_simulator", requires=("pyrvo",),
-              install_hint="pip install -e '.[orca]'", action_kinds=("unicycle", "holonomic")),
+              install_hint="pip install -e '.[orca]'", action_kinds=("unicycle", "holonomic"),
+              robot_shape="disc"),
     )
 }
 

@@ -8,6 +8,7 @@ import sys
 import warnings
 
 import gymnasium as gym
+import numpy as np
 import pandas as pd
 import pytest
 from gymnasium.utils.env_checker import check_env
@@ -62,6 +63,9 @@ def test_simulate_batch_and_fig4_run_orca(tmp_path, capsys):
     base = pd.read_parquet(out / "baselines.parquet")
     assert len(base) == 3 and set(base.planner) == {"_absent"}
     assert df.groupby("scenario").n_agents.nunique().max() == 1  # one scene per seed for every planner
+    blind = df[df.scenario == "orca_mixed_blind"]  # humans blind to the robot: its run and the absent run agree
+    for k in ("disturbance_1", "disturbance_0_5", "disturbance_0_25"):
+        np.testing.assert_allclose(blind[k], blind[f"{k}_absent"], equal_nan=True)
     png = tmp_path / "fig4.png"
     assert fig4([str(out), "--out", str(png)]) == 0
     assert png.stat().st_size > 20_000
