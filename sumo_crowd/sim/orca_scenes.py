@@ -26,6 +26,10 @@ import numpy as np
 
 from planner.types import ActionSet
 from sumo_crowd.errors import UserError
+from sumo_crowd.models import MODELS_DIR
+
+ORCA_MODEL = str(MODELS_DIR / "orca_mixed_dt1")
+"""The response RNN trained on ORCA-world data (lookahead 1, dt 0.25 s): mcts-rnn's default here."""
 
 LAYOUTS = ("mixed", "circle", "oncoming_group")
 MAX_TRIES = 10_000
@@ -67,7 +71,7 @@ class OrcaSpec:
     v_max: float = 1.0
     action_set: ActionSet = field(default_factory=ActionSet)
     sim: str = "orca"
-    default_checkpoint: str | None = None
+    default_checkpoint: str | None = ORCA_MODEL
 
     def __post_init__(self):
         if self.layout not in LAYOUTS:

@@ -160,7 +160,7 @@ def test_episode_observation_has_privileged_goals_and_protocol_limits():
     assert still.summary["steps"] == 96 and still.tracks["t"].max() == 24.0
 
 
-@pytest.mark.parametrize("planner", ["straight", "potential-field", "mcts-cv"])
+@pytest.mark.parametrize("planner", ["straight", "straight-holonomic", "potential-field", "mcts-cv", "mcts-rnn"])
 def test_planners_run_in_the_world(planner):
     res = run_episode(make_orca_scenario("orca_oncoming_group"), planner, 0, sim=OrcaSimulator(),
                       planner_options={"iterations": 5}, max_steps=12)
@@ -168,3 +168,14 @@ def test_planners_run_in_the_world(planner):
     assert s["outcome"] in ("timeout", "collision", "success") and s["steps"] >= 1
     robot = res.tracks[res.tracks.agent_id == "robot"]
     assert robot["x"].iloc[-1] < robot["x"].iloc[0]  # it drove towards the goal (right to left)
+
+
+def test_mcts_rnn_defaults_to_the_orca_model():
+    from planner.predictors import checkpoint
+    from sumo_crowd.planners import with_default_checkpoint
+
+    for name in ("orca_mixed", "orca_mixed_blind", "orca_circle", "orca_oncoming_group"):
+        options = with_default_checkpoint("mcts-rnn", make_orca_scenario(name), {})
+        assert options["checkpoint"].endswith("orca_mixed_dt1") and len(options["checkpoint_sha256"]) == 64
+    model, meta = checkpoint.load(options["checkpoint"])
+    assert meta["dt"] == 0.25 and model.config.lookahead == 1 and meta["data"]["episodes"] == 10000
