@@ -5,6 +5,7 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
+from sumo_crowd.commands.argtypes import positive_int
 from sumo_crowd.errors import UserError
 
 
@@ -20,6 +21,8 @@ def register(subparsers) -> None:
                    help="evaluate on every clip of --data (data the models never saw) instead of the held-out fold")
     p.add_argument("--dut-dir", default=None, help="VCI DUT folder used for 'dut'")
     p.add_argument("--threads", type=int, default=2)
+    p.add_argument("--stride", type=positive_int, default=1,
+                   help="window stride in steps (default 1: every window; larger for big data sets)")
     p.set_defaults(func=run)
 
 
@@ -48,7 +51,7 @@ def run(args) -> int:
         models[la] = model
         metas.append((Path(p), meta))
     try:
-        win, desc = prepare(args.data, args.dut_dir)
+        win, desc = prepare(args.data, args.dut_dir, stride=args.stride)
     except ValueError as exc:
         raise UserError(str(exc)) from None
     scope = "all clips of the data"
