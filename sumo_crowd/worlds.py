@@ -8,6 +8,7 @@ scenarios and says how to install it when it is run):
 ``sumo``      Eclipse SUMO through libsumo or traci (the bundled scenarios, or a user's ``--scenario-file``)
 ``highway``   highway-env (``pip install -e '.[highway]'``)
 ``orca``      ORCA crowds through RVO2 (``pip install -e '.[orca]'``): the paper's CrowdNav testbed
+``kinematic`` scripted micro-scenes on an open plane, no simulator (:mod:`sumo_crowd.microscenes`)
 ============  ==========================================================================================
 
 Scenario names are unique across worlds, so a command given only ``--scenario NAME`` finds its world
@@ -106,6 +107,9 @@ WORLDS: dict[str, World] = {
               "sumo_crowd.worlds:_orca_simulator", requires=("pyrvo",),
               install_hint="pip install -e '.[orca]'", action_kinds=("unicycle", "holonomic"),
               robot_shape="disc"),
+        World("kinematic", "scripted micro-scenes on an open plane (the planners' safety tests)",
+              "sumo_crowd.microscenes:scene_names", "sumo_crowd.microscenes:get_scene",
+              "sumo_crowd.sim.kinematic:KinematicSimulator"),
     )
 }
 
