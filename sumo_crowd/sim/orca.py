@@ -170,11 +170,13 @@ class OrcaSimulator:
         self._size = _read_only(np.full((n, 2), 2.0 * spec.radius))
         self._action = Action(0.0, 0.0)
         d = self.goal - scene.robot_start
-        if with_robot:
-            self._robot = np.array([*scene.robot_start, math.atan2(d[1], d[0]), 0.0], dtype=float)
+        self._robot_vel = (0.0, 0.0)
+        if with_robot:  # facing the goal, at the scenario's start speed (the humans see it moving so)
+            h, v0 = math.atan2(d[1], d[0]), min(max(float(spec.robot_start_speed), 0.0), float(spec.v_max))
+            self._robot = np.array([*scene.robot_start, h, v0], dtype=float)
+            self._robot_vel = (v0 * math.cos(h), v0 * math.sin(h))
         else:
             self._robot = np.full(4, np.nan)
-        self._robot_vel = (0.0, 0.0)
         self._robot_in_rvo = with_robot and spec.robot_visible
         # a human and the robot can close in by at most this much over one step (both at full speed)
         self._reach2 = (2.0 * spec.radius + (spec.v_pref + spec.v_max) * self._dt + 1e-6) ** 2
@@ -182,7 +184,7 @@ class OrcaSimulator:
         for p in self._pos_list:
             add_agent(sim, spec, p, (0.0, 0.0))
         if self._robot_in_rvo:
-            add_agent(sim, spec, self._robot[:2], (0.0, 0.0))
+            add_agent(sim, spec, self._robot[:2], self._robot_vel)
             if robot_mode == "planner":  # its own ORCA velocity is never used: skip its neighbour search
                 sim.set_agent_max_neighbors(n, 0)
         self._range = range(n)

@@ -43,6 +43,9 @@ class OrcaSpec:
     episode once ``global_time >= time_limit - 1``). ``humans``: inclusive range of the number of
     humans (``mixed`` only; the other layouts have fixed groups). ``robot_visible``: whether the humans'
     ORCA avoids the robot. ``safety_margin``: added (with 0.01 m) to every radius inside ORCA.
+    ``robot_start_speed``: the robot's speed at t = 0 (m/s, clipped to ``v_max``), facing its goal; 1 m/s,
+    its preferred speed, as in the authors' runs (their robots reached the goal in as little as 14.5 s,
+    median speed 0.98 m/s: at about 1 m/s from the first step; see ``docs/orca.md``).
     ``default_checkpoint``: the response-RNN checkpoint the ``mcts-rnn*`` planners use here when none
     is given.
     """
@@ -69,6 +72,7 @@ class OrcaSpec:
     goal_tolerance: float = 0.6
     sensing_radius: float = 100.0
     v_max: float = 1.0
+    robot_start_speed: float = 1.0
     action_set: ActionSet = field(default_factory=ActionSet)
     sim: str = "orca"
     default_checkpoint: str | None = ORCA_MODEL

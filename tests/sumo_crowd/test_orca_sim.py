@@ -41,8 +41,8 @@ def test_protocol_robot_spec_goal_and_frames():
     spec = sim.robot_spec
     assert spec.shape == DISC and spec.radius == 0.3 and spec.v_max == 1.0 and spec.dt == DT
     np.testing.assert_allclose(sim.goal, scene.robot_goal)
-    # at rest, facing the goal
-    assert frame.robot[3] == 0.0
+    # at its preferred speed (the scenario's robot_start_speed), facing the goal
+    assert frame.robot[3] == 1.0 == make_orca_scenario("orca_mixed").robot_start_speed
     assert math.isclose(frame.robot[2], math.atan2(*(scene.robot_goal - scene.robot_start)[::-1]))
     n = scene.n_humans
     assert frame.ids == tuple(f"h{i}" for i in range(n)) and np.all(frame.kind == PEDESTRIAN)
@@ -52,6 +52,15 @@ def test_protocol_robot_spec_goal_and_frames():
     assert f1.step == 1 and f1.t == DT and f1.pos.shape == (n, 2)
     sim.close()
     sim.close()  # idempotent
+
+
+def test_robot_start_speed_is_a_scenario_field():
+    spec = make_orca_scenario("orca_mixed")
+    rest, _ = run(dataclasses.replace(spec, robot_start_speed=0.0), 4, 2, actions=[Action(0.0, 0.0)] * 2)
+    fast, _ = run(dataclasses.replace(spec, robot_start_speed=3.0), 4, 2, actions=[Action(0.0, 0.0)] * 2)
+    np.testing.assert_array_equal(rest[2].robot[:2], rest[0].robot[:2])  # stays at rest without thrust
+    assert fast[0].robot[3] == 1.0  # clipped to v_max
+    np.testing.assert_allclose(np.linalg.norm(fast[2].robot[:2] - fast[0].robot[:2]), 2 * DT)
 
 
 def test_one_shared_rvo2_step_equals_each_humans_own_simulation():
