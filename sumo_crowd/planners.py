@@ -164,6 +164,8 @@ def make_planner(name: str, **options):
             options["predictor"] = load_default(1, precision=precision)
         elif hasattr(given, "with_precision"):
             options["predictor"] = given.with_precision(precision)
+    if name in ("straight", "sumo-driver"):
+        options.pop("preset", None)  # a configuration of the searching planners only
     if name == "straight":
         from planner.baselines.straight import StraightPlanner
 

@@ -9,6 +9,7 @@ import sys
 from pathlib import Path
 
 from planner.predictors.precision import PRECISIONS
+from sumo_crowd.commands.simulate import PRESET_NAMES
 from sumo_crowd.errors import UserError
 
 
@@ -45,6 +46,8 @@ def add_batch_arguments(p: argparse.ArgumentParser, *, require_out: bool = True)
                         "default: each highway scenario's own model with --sim highway, else the shipped one)")
     p.add_argument("--precision", choices=PRECISIONS, default=None,
                    help="number format of the mcts-rnn* predictor's decoder step (default auto; kept on --resume)")
+    p.add_argument("--preset", choices=PRESET_NAMES, default=None,
+                   help="the MCTS planners' configuration: default or paper (Eiffert et al. 2020 exactly); kept on --resume")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
 
 
@@ -181,6 +184,12 @@ def config_from_args(args):
         options["precision"] = args.precision
     elif old is not None and "precision" in old.planner_options:
         options["precision"] = old.planner_options["precision"]
+    if getattr(args, "preset", None) is not None:
+        options.pop("preset", None)
+        if args.preset != "default":
+            options["preset"] = args.preset
+    elif old is not None and "preset" in old.planner_options:
+        options["preset"] = old.planner_options["preset"]
     if "checkpoint" not in options:
         _note_default_checkpoints(specs, info, planners)
     sha = None

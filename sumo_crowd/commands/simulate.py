@@ -8,6 +8,9 @@ import math
 from pathlib import Path
 
 from planner.predictors.precision import PRECISIONS
+from planner.registry import PRESETS
+
+PRESET_NAMES = tuple(PRESETS)
 from sumo_crowd.errors import UserError
 
 BACKENDS = ("libsumo", "traci")
@@ -40,6 +43,9 @@ def register(subparsers) -> None:
     p.add_argument("--precision", choices=PRECISIONS, default=None,
                    help="number format of the mcts-rnn* predictor's decoder step (default auto: bfloat16 where "
                         "the CPU has native bfloat16 products, else float32)")
+    p.add_argument("--preset", choices=PRESET_NAMES, default=None,
+                   help="the MCTS planners' configuration: default (this project's safe planner) or paper "
+                        "(Eiffert et al. 2020 exactly: its action set, plain UCT, no braking test or safety filter)")
     p.add_argument("--no-robot", action="store_true", help="run the same seed without the robot (baseline)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=run)
@@ -86,6 +92,8 @@ def planner_options(args) -> dict:
         options["iterations"] = args.iterations
     if getattr(args, "precision", None) is not None:
         options["precision"] = args.precision
+    if getattr(args, "preset", None) not in (None, "default"):
+        options["preset"] = args.preset
     return options
 
 
