@@ -97,7 +97,8 @@ def run_raw(spec, seeds, actions):
     cpu, steps = 0.0, 0
     for seed in seeds:
         params, scene, n, goals, pos, x, y, h = _plain(spec, seed)
-        v, rvel = 0.0, (0.0, 0.0)
+        v = min(spec.robot_start_speed, v_max)  # as the world starts its robot
+        rvel = (v * math.cos(h), v * math.sin(h))
         sim = pyrvo.RVOSimulator(dt, *params)
         for p in pos:
             sim.add_agent(tuple(p), *params, (0.0, 0.0))
@@ -127,7 +128,8 @@ def run_per_human(spec, seeds, actions):
     cpu, steps = 0.0, 0
     for seed in seeds:
         params, scene, n, goals, pos, x, y, h = _plain(spec, seed)
-        v, rvel = 0.0, (0.0, 0.0)
+        v = min(spec.robot_start_speed, v_max)  # as the world starts its robot
+        rvel = (v * math.cos(h), v * math.sin(h))
         vel = [(0.0, 0.0)] * n
         sims = []
         for i in range(n):  # agent 0: the human itself; then the other humans; then the robot
