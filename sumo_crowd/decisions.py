@@ -48,7 +48,13 @@ class DecisionRecorder:
         self._rows: list[tuple] = []  # (step, t, states (H, 4), ids, mu (L, N, 2) | None, sigma | None, fired, reason)
         self.reports_safety = False
         self.safety_interventions = 0
+        self.nodes: list[int] = []  # nodes_expanded per decision, where the planner reports it
         self._warned = False
+
+    @property
+    def nodes_per_decision(self) -> float:
+        """Mean tree nodes expanded per decision (NaN when the planner reported none)."""
+        return float(np.mean(self.nodes)) if self.nodes else float("nan")
 
     def __len__(self) -> int:
         return len(self._rows)
@@ -56,6 +62,8 @@ class DecisionRecorder:
     def record(self, step: int, t: float, robot_state, info) -> None:
         """One decision at ``step``; ``info`` is the planner's ``last_info`` (ignored unless it holds
         ``plan_states`` or ``safety_fired``). Malformed predictions are dropped with one warning."""
+        if isinstance(info, dict) and info.get("nodes_expanded") is not None:
+            self.nodes.append(int(info["nodes_expanded"]))
         if not isinstance(info, dict) or not any(k in info for k in PLAN_KEYS):
             return
         fired = bool(info.get("safety_fired", False))

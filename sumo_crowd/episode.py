@@ -339,6 +339,7 @@ def run_episode(
     summary["robot_shape"] = robot_shape
     summary["safety_interventions"] = decisions.safety_interventions if decisions.reports_safety else float("nan")
     summary.update(collision_fields(tracks, outcome, robot_shape))
+    summary["nodes_per_decision"] = decisions.nodes_per_decision
     plans = decisions.to_frame() if len(decisions) else None
     summary["wall_time_s"] = time.perf_counter() - wall0
     summary = {k: summary[k] for k in SUMMARY_FIELDS}

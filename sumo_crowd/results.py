@@ -32,6 +32,7 @@ SUMMARY_FIELDS = (
     "collision_robot_speed",   # m/s over the step into contact (NaN unless collision)
     "collision_agent_speed",   # m/s, the agent hit, over the same step
     "collision_approach_mps",  # the robot's own velocity towards the agent (positive: it drove into it)
+    "nodes_per_decision",  # float, mean tree nodes expanded per decision (NaN: the planner does not search)
 )
 LATER_FIELDS = SUMMARY_FIELDS[SUMMARY_FIELDS.index("robot_shape"):]
 """Fields added after the first batches: older batches and episode functions lack them (NaN / "")."""

@@ -28,6 +28,7 @@ MEANS = (
     ("time_to_goal_s", "time to goal s", "success"),
     ("plan_ms_mean", "planning ms (mean)", "valid"),
     ("plan_ms_p95", "planning ms (p95)", "valid"),
+    ("nodes_per_decision", "nodes / decision", "valid"),
     ("near_misses", "near misses / episode", "valid"),
     ("agent_extra_time_s", "humans' extra time s", "valid"),
     ("agent_extra_path_m", "humans' extra path m", "valid"),
@@ -120,6 +121,8 @@ def fmt_rate_k(r: pd.Series, key: str) -> str:
 
 
 def _digits(col: str) -> int:
+    if col == "nodes_per_decision":
+        return 0
     return 3 if col.startswith("disturbance") else (2 if col.startswith("agent_extra") else 1)
 
 
@@ -141,7 +144,7 @@ def summary_tables(t1: pd.DataFrame) -> dict[str, pd.DataFrame]:
     for key, label in RATES:
         a[label] = _cells(o, key)
     a["robot-at-fault collisions"] = [fmt_rate_k(r, "at_fault") for _, r in o.iterrows()]
-    for col in ("path_length_m", "time_to_goal_s", "plan_ms_mean", "safety_interventions"):
+    for col in ("path_length_m", "time_to_goal_s", "plan_ms_mean", "nodes_per_decision", "safety_interventions"):
         a[dict((c, lbl) for c, lbl, _ in MEANS)[col]] = _cells(o, col)
     if (o["safety_interventions_n"] == 0).all():
         a = a.drop(columns=["safety interventions / episode"])

@@ -99,7 +99,7 @@ def fake_episode(spec, planner, seed, *, with_robot, planner_options, backend):
     }
     summary.update(robot_shape="rect", safety_interventions=float("nan"), collision_kind="",
                    collision_robot_speed=float("nan"), collision_agent_speed=float("nan"),
-                   collision_approach_mps=float("nan"))
+                   collision_approach_mps=float("nan"), nodes_per_decision=float("nan"))
     assert set(summary) == set(SUMMARY_FIELDS)
     tracks = fake_tracks(f"{name}-s{seed}", seed, planner, with_robot)
     plans = plans_from_tracks(tracks) if with_robot and spec.get("plans") else None

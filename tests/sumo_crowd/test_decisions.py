@@ -51,6 +51,23 @@ def test_decisions_file_holds_every_plan_and_prediction(tmp_path):
     assert on_disk["safety_interventions"] == s["safety_interventions"]
 
 
+def test_searching_planners_report_their_nodes_per_decision():
+    from sumo_crowd.microscenes import get_scene
+
+    res = run_episode(get_scene("micro_standing"), "mcts-cv", 0, sim=_kinematic(),
+                      planner_options={"iterations": 3, "k": 8}, max_steps=4)
+    nodes = res.summary["nodes_per_decision"]
+    assert 0 < nodes <= 3 * 8
+    straight = run_episode(get_scene("micro_standing"), "straight", 0, sim=_kinematic(), max_steps=2)
+    assert math.isnan(straight.summary["nodes_per_decision"])
+
+
+def _kinematic():
+    from sumo_crowd.sim.kinematic import KinematicSimulator
+
+    return KinematicSimulator()
+
+
 def test_planners_without_the_contract_write_no_decisions(tmp_path):
     (tmp_path / "decisions.parquet").write_bytes(b"stale from an earlier run")
     res = run_episode(FakeSpec(time_limit_s=1.0, agents=AGENTS), "straight", 0, sim=FakeSim(), out_dir=tmp_path)
