@@ -17,12 +17,14 @@ import numpy as np
 import pandas as pd
 import torch
 
+from planner.predictors.bootstrap import relative_difference
 from planner.predictors.features import constant_velocity
 from planner.predictors.response_rnn import ResponseRNN
 from planner.predictors.sequences import OBS, PRED, Windows, window_batch
 
 SUBSETS = (("all", np.inf), ("5m", 5.0), ("2m", 2.0), ("1m", 1.0))
 COLUMNS = ("model", "lookahead", "subset", "ade", "fde", "n")
+DIFF_COLUMNS = ("model", "baseline", "subset", "metric", "rel_pct", "lo_pct", "hi_pct", "n", "clips")
 
 
 def lookahead_label(la: int | None) -> str:
@@ -57,7 +59,7 @@ def predict_means(model: ResponseRNN, win: Windows, batch_size: int = 4096) -> n
     with torch.no_grad():
         for i in range(0, len(win), batch_size):
             b = window_batch(win, slice(i, i + batch_size), OBS, model.config)
-            raw = model(b.enc_feats, b.enc_valid, b.first_disp, b.robot_future, b.kind)
+            raw = model(*b.model_inputs())
             out.append((raw[..., :2] * model.target_std + b.p0.unsqueeze(1)).numpy())
     return np.concatenate(out) if out else np.zeros((0, PRED, 2))
 
@@ -67,24 +69,63 @@ def _errors(pred: np.ndarray, truth: np.ndarray) -> tuple[np.ndarray, np.ndarray
     return e.mean(axis=1), e[:, -1]
 
 
-def evaluate_models(models: dict, win: Windows) -> pd.DataFrame:
-    """models: {lookahead (None|0..5): ResponseRNN}. -> metrics table with COLUMNS."""
+def window_errors(models: dict, win: Windows):
+    """-> (common windows, their robot distances, {"cv" | lookahead label: (ade (M,), fde (M,))}).
+    The common windows are those whose robot is known for the largest lookahead evaluated."""
     las = list(models)
     max_la = max([la for la in las if la is not None], default=None)
     common = win.subset(win.robot_known(max_la))
     truth = common.agent[:, OBS:].astype(np.float64)
-    dist = robot_distance(common)
-    cv_ade, cv_fde = _errors(constant_velocity(common.agent[:, :OBS].astype(np.float64), PRED), truth)
-    rows = []
+    errors = {"cv": _errors(constant_velocity(common.agent[:, :OBS].astype(np.float64), PRED), truth)}
     for la in sorted(las, key=lambda v: -1 if v is None else v):
-        ade, fde = _errors(predict_means(models[la], common), truth)
-        for model, (a, f) in (("rnn", (ade, fde)), ("cv", (cv_ade, cv_fde))):
-            for name, radius in SUBSETS:
-                m = dist <= radius if np.isfinite(radius) else np.ones(len(common), bool)
+        errors[lookahead_label(la)] = _errors(predict_means(models[la], common), truth)
+    return common, robot_distance(common), errors
+
+
+def _subset_masks(dist: np.ndarray):
+    for name, radius in SUBSETS:
+        yield name, (dist <= radius if np.isfinite(radius) else np.ones(len(dist), bool))
+
+
+def evaluate_models(models: dict, win: Windows, errors=None) -> pd.DataFrame:
+    """models: {lookahead (None|0..5): ResponseRNN}. -> metrics table with COLUMNS.
+    ``errors``: a ``window_errors`` result to reuse."""
+    _, dist, err = errors if errors is not None else window_errors(models, win)
+    rows = []
+    for label in [k for k in err if k != "cv"]:
+        for model, (a, f) in (("rnn", err[label]), ("cv", err["cv"])):
+            for name, m in _subset_masks(dist):
                 n = int(m.sum())
-                rows.append({"model": model, "lookahead": lookahead_label(la), "subset": name,
+                rows.append({"model": model, "lookahead": label, "subset": name,
                              "ade": float(a[m].mean()) if n else np.nan, "fde": float(f[m].mean()) if n else np.nan, "n": n})
     return pd.DataFrame(rows, columns=list(COLUMNS))
+
+
+def compare_models(models: dict, win: Windows, errors=None, n_boot: int = 2000, seed: int = 0) -> pd.DataFrame:
+    """Every RNN against constant velocity and, where a no-robot model is given, every robot model
+    against it: relative ADE / FDE differences per subset with clip-bootstrap 95 % intervals
+    (``bootstrap.relative_difference``). -> table with DIFF_COLUMNS (rel, lo, hi in per cent)."""
+    common, dist, err = errors if errors is not None else window_errors(models, win)
+    clips = common.clips
+    pairs = [(k, "cv") for k in err if k != "cv"] + [(k, "none") for k in err if k not in ("cv", "none") and "none" in err]
+    rows = []
+    for a, b in pairs:
+        for name, m in _subset_masks(dist):
+            for i, metric in enumerate(("ade", "fde")):
+                r = relative_difference(err[a][i][m], err[b][i][m], clips[m], n_boot=n_boot, seed=seed)
+                rows.append({"model": "cv" if a == "cv" else f"rnn {a}", "baseline": "cv" if b == "cv" else f"rnn {b}",
+                             "subset": name, "metric": metric, "rel_pct": 100 * r["rel"], "lo_pct": 100 * r["lo"],
+                             "hi_pct": 100 * r["hi"], "n": r["n"], "clips": r["clips"]})
+    return pd.DataFrame(rows, columns=list(DIFF_COLUMNS))
+
+
+def diffs_markdown(df: pd.DataFrame) -> str:
+    lines = ["| model | vs | subset | metric | difference | 95 % CI (clips) | n | clips |",
+             "| --- | --- | --- | --- | ---: | --- | ---: | ---: |"]
+    for r in df.itertuples():
+        ci = "-" if not np.isfinite(r.lo_pct) else f"[{r.lo_pct:+.1f}, {r.hi_pct:+.1f}] %"
+        lines.append(f"| {r.model} | {r.baseline} | {r.subset} | {r.metric.upper()} | {r.rel_pct:+.1f} % | {ci} | {r.n} | {r.clips} |")
+    return "\n".join(lines) + "\n"
 
 
 def to_markdown(df: pd.DataFrame) -> str:
@@ -125,10 +166,23 @@ def plot(df: pd.DataFrame, path: Path, title: str = "") -> None:
     plt.close(fig)
 
 
-def write_outputs(df: pd.DataFrame, out_dir: Path, title: str = "") -> dict:
+def write_outputs(results: list[dict], out_dir: Path, title: str = "") -> dict:
+    """results: one dict per dataset with ``dataset``, ``scope`` (what was scored), ``metrics``
+    (evaluate_models) and ``diffs`` (compare_models). Writes metrics.csv and diffs.csv (a ``dataset``
+    and a ``scope`` column in front), metrics.md (both tables per dataset) and one Fig. 3 per dataset,
+    ``fig_ade_fde_<dataset>.png``."""
     out_dir.mkdir(parents=True, exist_ok=True)
-    csv, md, png = out_dir / "metrics.csv", out_dir / "metrics.md", out_dir / "fig_ade_fde.png"
-    df.to_csv(csv, index=False, float_format="%.4f")
-    md.write_text((f"# {title}\n\n" if title else "") + to_markdown(df))
-    plot(df, png, title)
-    return {"csv": csv, "md": md, "png": png}
+    csv, dcsv, md = out_dir / "metrics.csv", out_dir / "diffs.csv", out_dir / "metrics.md"
+    tag = lambda r, df: df.assign(dataset=r["dataset"], scope=r["scope"])[["dataset", "scope", *df.columns]]
+    pd.concat([tag(r, r["metrics"]) for r in results]).to_csv(csv, index=False, float_format="%.4f")
+    pd.concat([tag(r, r["diffs"]) for r in results]).to_csv(dcsv, index=False, float_format="%.3f")
+    text = [f"# {title}\n" if title else ""]
+    pngs = []
+    for r in results:
+        text += [f"## {r['dataset']}: {r['scope']}\n", to_markdown(r["metrics"]),
+                 "\nRelative differences, clip-bootstrap 95 % intervals:\n", diffs_markdown(r["diffs"])]
+        png = out_dir / f"fig_ade_fde_{r['dataset']}.png"
+        plot(r["metrics"], png, f"{r['dataset']}: {r['scope']}")
+        pngs.append(png)
+    md.write_text("\n".join(text))
+    return {"csv": csv, "diffs": dcsv, "md": md, "png": pngs}

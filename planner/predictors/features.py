@@ -10,18 +10,47 @@ import numpy as np
 import torch
 
 
-def encoder_features(x_hist: torch.Tensor, r_enc: torch.Tensor | None, kind: torch.Tensor | None = None):
+PROX_SCALE_M = 2.0  # decay length of the close-range robot feature
+PROX_CORE_M = 0.5  # softens its direction at zero distance
+
+
+def robot_dim(robot_vel: bool = False, robot_prox: bool = False) -> int:
+    """Number of robot input columns: relative position, (robot velocity), (close-range vector)."""
+    return 2 + 2 * bool(robot_vel) + 2 * bool(robot_prox)
+
+
+def robot_columns(rel: torch.Tensor, vel: torch.Tensor | None = None, prox: bool = False) -> torch.Tensor:
+    """Robot input columns (..., robot_dim) from ``rel`` = robot minus agent (..., 2) and, for
+    ``robot_vel`` models, ``vel`` = the robot's displacement over the step being predicted (..., 2).
+
+    The close-range vector ``rel / sqrt(d^2 + c^2) * exp(-d / PROX_SCALE_M)`` points at the robot with a
+    length that is ~1 next to it and ~0 beyond a few metres: the relative position normalised by its
+    dataset-wide std (~10 m) leaves close-range geometry squeezed near zero, this one spreads it out.
+    """
+    parts = [rel]
+    if vel is not None:
+        parts.append(vel.expand_as(rel))
+    if prox:
+        d = torch.linalg.norm(rel, dim=-1, keepdim=True)
+        parts.append(rel / torch.sqrt(d * d + PROX_CORE_M**2) * torch.exp(-d / PROX_SCALE_M))
+    return torch.cat(parts, dim=-1) if len(parts) > 1 else rel
+
+
+def encoder_features(x_hist: torch.Tensor, r_enc: torch.Tensor | None, kind: torch.Tensor | None = None,
+                     r_vel: torch.Tensor | None = None, prox: bool = False):
     """-> feats (B, L-2, F), valid (B, L-2) bool (a suffix per row), first_disp (B, 2), p0 (B, 2).
 
-    Encoder step i (1..L-2) gets [x_i - x_{i-1}, r_{i+dt} - x_i]; the decoder's first input is
-    x_{L-1} - x_{L-2} (0 when unknown). ``valid`` is forced to be a suffix (left padding).
+    Encoder step i (1..L-2) gets [x_i - x_{i-1}, robot_columns(r_{i+dt} - x_i, v_i)]; the decoder's
+    first input is x_{L-1} - x_{L-2} (0 when unknown). ``valid`` is forced to be a suffix (left padding).
+    ``r_vel`` (B, L, 2): the robot's displacement r_{i+1} - r_i for each row i (``robot_vel`` models).
     ``kind`` (B, 1) is-vehicle flags become a last constant column.
     """
     disp = x_hist[:, 1:] - x_hist[:, :-1]  # (B, L-1, 2)
     enc = disp[:, :-1]
     parts = [enc]
     if r_enc is not None:
-        parts.append(r_enc[:, 1:-1] - x_hist[:, 1:-1])
+        vel = None if r_vel is None else r_vel[:, 1:-1]
+        parts.append(robot_columns(r_enc[:, 1:-1] - x_hist[:, 1:-1], vel, prox))
     if kind is not None:
         parts.append(kind.view(-1, 1, 1).expand(-1, enc.shape[1], 1).to(enc.dtype))
     feats = torch.cat(parts, dim=-1)
@@ -47,6 +76,13 @@ def robot_positions_with_lookahead(robot_hist: np.ndarray, dt: int) -> np.ndarra
     future = robot_hist[-1] + vel * np.arange(1, dt + 1)[:, None]
     ext = np.concatenate([robot_hist, future], axis=0)
     return ext[dt : dt + h]
+
+
+def robot_step_displacements(robot_hist: np.ndarray) -> np.ndarray:
+    """(H, 2) robot history -> (H, 2) displacement r_{t+1} - r_t per row t (the last row NaN: unknown)."""
+    out = np.full_like(np.asarray(robot_hist, dtype=np.float64), np.nan)
+    out[:-1] = robot_hist[1:] - robot_hist[:-1]
+    return out
 
 
 def constant_velocity(x_hist: np.ndarray, pred_len: int) -> np.ndarray:

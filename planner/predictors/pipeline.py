@@ -13,9 +13,10 @@ from planner.predictors.sequences import Windows, data_hash, make_windows, split
 from planner.predictors.training import TrainConfig, train
 
 
-def prepare(data: list[str], dut_dir: str | os.PathLike | None = None, stride: int = 1):
+def prepare(data: list[str], dut_dir: str | os.PathLike | None = None, stride: int = 1,
+            citr_dir: str | os.PathLike | None = None):
     """-> (windows, data description dict)."""
-    tracks, sources = load_sources(list(data), dut_dir)
+    tracks, sources = load_sources(list(data), dut_dir, citr_dir)
     win = make_windows(tracks, stride=stride)
     if len(win) == 0:
         raise ValueError(f"data {list(data)} holds no agent track long enough for 8 observed + 8 predicted steps")
@@ -35,8 +36,9 @@ def select(win: Windows, clips) -> Windows:
 
 def train_checkpoint(data, lookahead, epochs, out, seed=0, split_seed=0, test_fold=0, hidden=64, batch_size=256,
                      lr=2e-3, patience=4, max_batches=None, stride=1, rotate=True, dut_dir=None, threads=2,
-                     progress=True, command=None, use_kind=True, residual_cv=True) -> dict:
-    win, desc = prepare(data, dut_dir, stride)
+                     progress=True, command=None, use_kind=True, residual_cv=True, citr_dir=None,
+                     robot_vel=False, robot_prox=False, mirror=False, close_weight=0.0) -> dict:
+    win, desc = prepare(data, dut_dir, stride, citr_dir)
     split = split_clips(win.clips, seed=split_seed, test_fold=test_fold)
     known = win.robot_known(lookahead)
     tr = select(win, split["train"]).subset(select(win, split["train"]).robot_known(lookahead))
@@ -44,9 +46,12 @@ def train_checkpoint(data, lookahead, epochs, out, seed=0, split_seed=0, test_fo
     va = va.subset(va.robot_known(lookahead))
     if len(tr) == 0:
         raise ValueError("no training windows with the robot's positions known for this lookahead")
-    cfg = ModelConfig(lookahead=lookahead, hidden=hidden, embed=hidden, use_kind=use_kind, residual_cv=residual_cv)
+    uses_robot = lookahead is not None
+    cfg = ModelConfig(lookahead=lookahead, hidden=hidden, embed=hidden, use_kind=use_kind, residual_cv=residual_cv,
+                      robot_vel=robot_vel and uses_robot, robot_prox=robot_prox and uses_robot)
     tc = TrainConfig(epochs=epochs, batch_size=batch_size, lr=lr, patience=patience, rotate=rotate,
-                     max_batches_per_epoch=max_batches, seed=seed, threads=threads)
+                     max_batches_per_epoch=max_batches, seed=seed, threads=threads, mirror=mirror,
+                     close_weight=close_weight)
     res = train(cfg, tr, va, tc, progress=progress)
     meta = {
         "data": {**desc, "windows_used": int(known.sum()), "stride": stride},
@@ -54,7 +59,8 @@ def train_checkpoint(data, lookahead, epochs, out, seed=0, split_seed=0, test_fo
                   "windows": {"train": len(tr), "val": len(va)}},
         "validation": {**res.val_metrics, "best_epoch": res.best_epoch},
         "training": {"seed": seed, "epochs": epochs, "batch_size": batch_size, "lr": lr, "patience": patience,
-                     "rotate": rotate, "max_batches": max_batches, "seconds": round(res.seconds, 1),
+                     "rotate": rotate, "mirror": mirror, "close_weight": close_weight,
+                     "max_batches": max_batches, "seconds": round(res.seconds, 1),
                      "history": res.history, "command": command},
     }
     pt, js = checkpoint.save(out, res.model, meta)

@@ -11,11 +11,14 @@ Coordinates (chosen for generalisation across scenes, see docs/predictor.md):
   absolute once ``p0`` is added back; with ``residual_cv`` the network's mean is a residual on top of
   the constant-velocity offset ``j * (x_T - x_{T-1})`` (LSTMs do not extrapolate large displacements,
   e.g. cars at 10 m/s, well; the residual form lets them learn only the deviation from CV);
+* with ``robot_vel`` the robot input also holds the robot's displacement over the step being predicted
+  (r_{t+1} - r_t: its speed and heading, known inside a search tree), with ``robot_prox`` a close-range
+  vector towards the robot (``features.robot_columns``); both default off (older checkpoints);
 * with ``use_kind`` a last input column says whether the agent is a vehicle (1) or a pedestrian (0);
 * inputs are normalised with per-feature mean/std, outputs scaled by one scalar ``target_std``; the
   statistics are part of the model (buffers) and of its checkpoint.
 
-Input layout: ``[disp_x, disp_y, (robot_x, robot_y), (is_vehicle)]``.
+Input layout: ``[disp_x, disp_y, (robot_x, robot_y, (robot_vx, robot_vy), (prox_x, prox_y)), (is_vehicle)]``.
 
 The decoder's first input is the last observed displacement; later agent inputs are zeros in the
 normalised space (zero-feed) next to the robot input, in training and inference alike.
@@ -28,6 +31,8 @@ from dataclasses import asdict, dataclass
 
 import torch
 from torch import nn
+
+from planner.predictors.features import robot_columns, robot_dim
 
 LOG_SIGMA_MIN, LOG_SIGMA_MAX = -7.0, 4.0
 RHO_MAX = 0.995
@@ -47,14 +52,21 @@ class ModelConfig:
     dt: float = 0.2
     use_kind: bool = False
     residual_cv: bool = False
+    robot_vel: bool = False
+    robot_prox: bool = False
 
     @property
     def uses_robot(self) -> bool:
         return self.lookahead is not None
 
     @property
+    def robot_dim(self) -> int:
+        """Robot input columns (0 for the no-robot model)."""
+        return robot_dim(self.robot_vel, self.robot_prox) if self.uses_robot else 0
+
+    @property
     def in_dim(self) -> int:
-        return 2 + 2 * self.uses_robot + int(self.use_kind)
+        return 2 + self.robot_dim + int(self.use_kind)
 
     def to_dict(self) -> dict:
         return asdict(self)
@@ -122,16 +134,20 @@ class ResponseRNN(nn.Module):
         return h * has, c * has
 
     # ----------------------------------------------------------------- decoder
-    def decode_step(self, agent_in: torch.Tensor, robot_rel: torch.Tensor | None, h, c, kind=None):
+    def decode_step(self, agent_in: torch.Tensor, robot_rel: torch.Tensor | None, h, c, kind=None, robot_vel=None):
         """One decoder step for a flat batch B.
 
         agent_in: (B, 2) *normalised* agent input (zeros for zero-feed); robot_rel: (B, 2) raw robot
-        input or None (no-robot model); kind: (B, 1) is-vehicle flag (``use_kind`` models).
+        minus agent or None (no-robot model); robot_vel: (B, 2) the robot's displacement over this step
+        (``robot_vel`` models); kind: (B, 1) is-vehicle flag (``use_kind`` models).
         Returns (raw Gaussian params (B, 5) in normalised units, h, c).
         """
         parts = [agent_in]
-        if self.config.uses_robot:
-            parts.append((robot_rel - self.in_mean[2:4]) / self.in_std[2:4])
+        cfg = self.config
+        if cfg.uses_robot:
+            cols = robot_columns(robot_rel, robot_vel if cfg.robot_vel else None, cfg.robot_prox)
+            r = slice(2, 2 + cfg.robot_dim)
+            parts.append((cols - self.in_mean[r]) / self.in_std[r])
         if self.config.use_kind:
             parts.append(kind)
         x = torch.cat(parts, dim=-1) if len(parts) > 1 else agent_in
@@ -143,12 +159,13 @@ class ResponseRNN(nn.Module):
         return (disp - self.in_mean[:2]) / self.in_std[:2]
 
     # ----------------------------------------------------------------- training forward
-    def forward(self, enc_feats, enc_valid, first_disp, robot_future=None, kind=None):
+    def forward(self, enc_feats, enc_valid, first_disp, robot_future=None, kind=None, robot_vel=None):
         """Teacher-free rollout of the decoder over ``pred_len`` steps (as at inference).
 
         enc_feats (B, S, in_dim), enc_valid (B, S); first_disp (B, 2) raw last displacement;
         robot_future (B, pred_len, 2) robot positions relative to p0 for decoder steps (r_{T+j-1+dt} - p0);
-        kind (B, 1) is-vehicle flag for ``use_kind`` models (its encoder column is part of enc_feats).
+        kind (B, 1) is-vehicle flag for ``use_kind`` models (its encoder column is part of enc_feats);
+        robot_vel (B, pred_len, 2) the robot's displacement over each decoder step (``robot_vel`` models).
         Returns params (B, pred_len, 5): offsets (mu) and log-sigmas in *normalised* units, raw rho.
         """
         h, c = self.encode(enc_feats, enc_valid)
@@ -161,7 +178,8 @@ class ResponseRNN(nn.Module):
             rel = None
             if self.config.uses_robot:
                 rel = robot_future[:, j] - mu_prev
-            g, h, c = self.decode_step(agent_in if j == 0 else zero, rel, h, c, kind)
+            vel = None if robot_vel is None else robot_vel[:, j]
+            g, h, c = self.decode_step(agent_in if j == 0 else zero, rel, h, c, kind, vel)
             if self.config.residual_cv:
                 g = torch.cat([g[:, :2] + (j + 1) * first_disp / scale, g[:, 2:]], dim=1)
             outs.append(g)

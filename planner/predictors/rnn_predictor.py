@@ -12,7 +12,12 @@ from dataclasses import dataclass
 import numpy as np
 import torch
 
-from planner.predictors.features import encoder_features, robot_positions_with_lookahead
+from planner.predictors.features import (
+    encoder_features,
+    robot_columns,
+    robot_positions_with_lookahead,
+    robot_step_displacements,
+)
 from planner.predictors.response_rnn import LOG_SIGMA_MAX, LOG_SIGMA_MIN, RHO_MAX, ResponseRNN
 from planner.types import VEHICLE, Gaussians, Observation
 
@@ -135,9 +140,10 @@ class RNNPredictor:
             lin = m.embed[0]
             w, b = lin.weight.clone(), lin.bias.clone()
             if self.config.uses_robot:
-                std, mean = m.in_std[2:4], m.in_mean[2:4]
-                b -= (w[:, 2:4] * (mean / std)).sum(1)
-                w[:, 2:4] /= std
+                r = slice(2, 2 + self.config.robot_dim)
+                std, mean = m.in_std[r], m.in_mean[r]
+                b -= (w[:, r] * (mean / std)).sum(1)
+                w[:, r] /= std
             if self.config.use_kind:  # kind enters as a per-agent bias, built at the root
                 self._w_kind = w[:, -1].clone()
                 w = w[:, :-1]
@@ -160,12 +166,14 @@ class RNNPredictor:
             raise ValueError(f"agent_history must be (N, H, 2), got {hist.shape}")
         hist = hist[:, -cfg.max_obs :]
         n, length = hist.shape[:2]
-        r_enc = None
+        r_enc = r_vel = None
         if cfg.uses_robot:
             rob = np.asarray(robot_history, dtype=np.float64)[-cfg.max_obs :]
             if rob.shape != (length, 2):
                 raise ValueError(f"robot_history must be ({length}, 2), got {rob.shape}")
             r_enc = torch.from_numpy(np.broadcast_to(robot_positions_with_lookahead(rob, cfg.lookahead), (n, length, 2)).astype(np.float32))
+            if cfg.robot_vel:
+                r_vel = torch.from_numpy(np.broadcast_to(robot_step_displacements(rob), (n, length, 2)).astype(np.float32))
         x = torch.from_numpy(hist.astype(np.float32))
         kind = None
         if cfg.use_kind:
@@ -176,7 +184,9 @@ class RNNPredictor:
                 x = torch.cat([x, x], dim=1)
                 if r_enc is not None:
                     r_enc = torch.cat([r_enc, r_enc], dim=1)
-            feats, valid, first, p0 = encoder_features(x, r_enc, kind)
+                if r_vel is not None:
+                    r_vel = torch.cat([r_vel, r_vel], dim=1)
+            feats, valid, first, p0 = encoder_features(x, r_enc, kind, r_vel, cfg.robot_prox)
             h, c = self.model.encode(feats, valid)
             agent_in = self.model.normalise_agent(first)
             bias = None if kind is None else self._b_in + kind * self._w_kind
@@ -210,7 +220,14 @@ class RNNPredictor:
             if self.lookahead is not None:
                 r = self._robot(np.asarray(robot_now), np.asarray(robot_next))
                 r = torch.from_numpy(np.ascontiguousarray(r, dtype=np.float32)).view(k, 1, 2)
-                x = torch.cat([states.agent_in, (r - states.pos).view(k * n, 2)], dim=1)
+                rel = r - states.pos
+                if self.config.robot_vel or self.config.robot_prox:  # richer robot input (issue 10)
+                    vel = None
+                    if self.config.robot_vel:
+                        v = np.asarray(robot_next, dtype=np.float32) - np.asarray(robot_now, dtype=np.float32)
+                        vel = torch.from_numpy(np.ascontiguousarray(v)).view(k, 1, 2)
+                    rel = robot_columns(rel, vel, self.config.robot_prox)
+                x = torch.cat([states.agent_in, rel.reshape(k * n, -1)], dim=1)
             else:
                 x = states.agent_in
             if states.bias is None:

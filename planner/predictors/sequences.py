@@ -24,7 +24,8 @@ _CAR_SUFFIX = re.compile(r"-car\d+$")
 
 
 def clip_of(episode: str) -> str:
-    """Fold group of an episode: DUT ``dut-<clip>-car<k>`` episodes of one clip share their pedestrians."""
+    """Fold group of an episode: VCI ``<dataset>-<clip>-car<k>`` episodes of one clip share their
+    pedestrians (a pedestrian-only clip's episode is ``<dataset>-<clip>``)."""
     return _CAR_SUFFIX.sub("", episode)
 
 
@@ -98,10 +99,14 @@ def make_windows(tracks: pd.DataFrame, min_obs: int = 8, stride: int = 1) -> Win
 
 
 # ----------------------------------------------------------------------------- splits
+REAL_SOURCES = ("dut", "citr")
+
+
 def source_of(clip: str) -> str:
-    """Split stratum of a clip: real DUT clips and simulated episodes are split separately, so adding
-    SUMO data never changes which DUT clips are held out."""
-    return "dut" if clip.startswith("dut-") else "sim"
+    """Split stratum (dataset) of a clip: each real dataset (DUT, CITR) and the simulated episodes are
+    split separately, so adding one source never changes which clips of another are held out."""
+    head = clip.split("-", 1)[0]
+    return head if head in REAL_SOURCES and "-" in clip else "sim"
 
 
 def _split_one(uniq: list, rng, n_folds: int, test_fold: int, val_share: float) -> dict:
@@ -143,41 +148,59 @@ class Batch:
     target: torch.Tensor  # (B, PRED, 2) offsets from p0, metres
     p0: torch.Tensor
     kind: torch.Tensor | None = None  # (B, 1) is-vehicle flag, for use_kind models
+    robot_vel: torch.Tensor | None = None  # (B, PRED, 2) robot displacement per decoder step (robot_vel models)
+
+    def model_inputs(self) -> tuple:
+        """The positional arguments of ``ResponseRNN.forward``."""
+        return self.enc_feats, self.enc_valid, self.first_disp, self.robot_future, self.kind, self.robot_vel
 
 
 def make_batch(agent: np.ndarray, robot: np.ndarray, obs_len: int, lookahead: int | None,
-               angles: np.ndarray | None = None, is_vehicle: np.ndarray | None = None) -> Batch:
-    """Slice windows to ``obs_len`` observed positions and build model inputs (optionally rotated).
-    ``is_vehicle`` (B,) adds the agent-kind input (models with ``use_kind``)."""
+               angles: np.ndarray | None = None, is_vehicle: np.ndarray | None = None,
+               robot_vel: bool = False, robot_prox: bool = False, mirror: np.ndarray | None = None) -> Batch:
+    """Slice windows to ``obs_len`` observed positions and build model inputs (optionally rotated by
+    ``angles`` and, where ``mirror`` (B,) is True, reflected in the x axis first).
+    ``is_vehicle`` (B,) adds the agent-kind input (models with ``use_kind``); ``robot_vel`` /
+    ``robot_prox`` the robot's step displacement / close-range columns (see ``features.robot_columns``)."""
     a = torch.from_numpy(np.ascontiguousarray(agent))
     r = torch.from_numpy(np.ascontiguousarray(robot))
-    if angles is not None:
-        c, s = torch.from_numpy(np.cos(angles)).float(), torch.from_numpy(np.sin(angles)).float()
+    if angles is not None or mirror is not None:
+        ang = np.zeros(len(a)) if angles is None else np.asarray(angles, np.float64)
+        c, s = torch.from_numpy(np.cos(ang)).float(), torch.from_numpy(np.sin(ang)).float()
         rot = torch.stack([torch.stack([c, -s], -1), torch.stack([s, c], -1)], -2)  # (B, 2, 2)
+        if mirror is not None:
+            flip = torch.from_numpy(np.where(np.asarray(mirror, bool), -1.0, 1.0)).float()
+            rot = rot * torch.stack([torch.ones_like(flip), flip], -1).unsqueeze(1)  # rot @ diag(1, flip)
         a = torch.einsum("bij,btj->bti", rot, a)
         r = torch.einsum("bij,btj->bti", rot, r)
     x_hist = a[:, OBS - obs_len : OBS]
-    r_enc = rf = None
+    r_enc = rf = rv_enc = rv = None
     if lookahead is not None:
         r_enc = r[:, OBS - obs_len + lookahead : OBS + lookahead]
+        if robot_vel:  # the robot's displacement over each step: r_{t+1} - r_t, independent of dt
+            rv_enc = r[:, OBS - obs_len + 1 : OBS + 1] - r[:, OBS - obs_len : OBS]
+            rv = torch.nan_to_num(r[:, OBS : OBS + PRED] - r[:, OBS - 1 : OBS + PRED - 1])
     kind = None if is_vehicle is None else torch.from_numpy(np.asarray(is_vehicle, np.float32).reshape(-1, 1))
-    feats, valid, first, p0 = encoder_features(x_hist, r_enc, kind)
+    feats, valid, first, p0 = encoder_features(x_hist, r_enc, kind, rv_enc, robot_prox)
     if lookahead is not None:
         rf = r[:, OBS - 1 + lookahead : OBS - 1 + lookahead + PRED] - p0.unsqueeze(1)
     target = a[:, OBS:] - p0.unsqueeze(1)
-    return Batch(feats, valid, first, rf, target, p0, kind)
+    return Batch(feats, valid, first, rf, target, p0, kind, rv)
 
 
-def window_batch(win: Windows, idx, obs_len: int, config, angles: np.ndarray | None = None) -> Batch:
+def window_batch(win: Windows, idx, obs_len: int, config, angles: np.ndarray | None = None,
+                 mirror: np.ndarray | None = None) -> Batch:
     """make_batch for the windows ``idx`` with the inputs a model of ``config`` needs."""
     veh = win.is_vehicle[idx] if config.use_kind else None
-    return make_batch(win.agent[idx], win.robot[idx], obs_len, config.lookahead, angles, veh)
+    return make_batch(win.agent[idx], win.robot[idx], obs_len, config.lookahead, angles, veh,
+                      config.robot_vel, config.robot_prox, mirror)
 
 
-def normalisation(win: Windows, lookahead: int | None, use_kind: bool = False) -> tuple[np.ndarray, np.ndarray, float]:
+def normalisation(win: Windows, lookahead: int | None, use_kind: bool = False, robot_vel: bool = False,
+                  robot_prox: bool = False) -> tuple[np.ndarray, np.ndarray, float]:
     """(in_mean, in_std, target_std) over training windows at the longest encoder length.
     The agent-kind flag (last column with ``use_kind``) is left as is: mean 0, std 1."""
-    b = make_batch(win.agent, win.robot, OBS, lookahead)
+    b = make_batch(win.agent, win.robot, OBS, lookahead, robot_vel=robot_vel, robot_prox=robot_prox)
     f = b.enc_feats[b.enc_valid]
     mean, std = f.mean(0).numpy(), f.std(0).numpy()
     if use_kind:

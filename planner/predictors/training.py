@@ -32,6 +32,9 @@ class TrainConfig:
     threads: int = 2
     grad_clip: float = 1.0
     lr_min_factor: float = 0.1  # cosine decay of the learning rate to lr * this over the epochs
+    mirror: bool = False  # also reflect half the samples (x axis) before the rotation
+    close_weight: float = 0.0  # loss weight 1 + this for windows within close_radius of the robot
+    close_radius: float = 2.0  # metres, ground-truth distance to the robot's footprint (evaluate.robot_distance)
 
 
 @dataclass
@@ -52,7 +55,7 @@ def evaluate_windows(model: ResponseRNN, win: Windows, batch_size: int = 2048, o
     with torch.no_grad():
         for i in range(0, len(win), batch_size):
             b = window_batch(win, slice(i, i + batch_size), obs_len, model.config)
-            raw = model(b.enc_feats, b.enc_valid, b.first_disp, b.robot_future, b.kind)
+            raw = model(*b.model_inputs())
             n = len(b.target)
             tot_nll += float(gaussian_nll(raw, b.target / model.target_std)) * n
             err = torch.linalg.norm(raw[..., :2] * model.target_std - b.target, dim=-1)
@@ -71,7 +74,13 @@ def train(config: ModelConfig, train_win: Windows, val_win: Windows, tc: TrainCo
     with torch.random.fork_rng(devices=[]):
         torch.manual_seed(int(rng.integers(2**31)))
         model = ResponseRNN(config)
-    model.set_normalisation(*normalisation(train_win, config.lookahead, config.use_kind))
+    model.set_normalisation(*normalisation(train_win, config.lookahead, config.use_kind, config.robot_vel,
+                                           config.robot_prox))
+    weights = None
+    if tc.close_weight:
+        from planner.predictors.evaluate import robot_distance
+
+        weights = 1.0 + tc.close_weight * (robot_distance(train_win) <= tc.close_radius).astype(np.float32)
     opt = torch.optim.Adam(model.parameters(), lr=tc.lr)
     n = len(train_win)
     n_batches = math.ceil(n / tc.batch_size)
@@ -96,9 +105,11 @@ def train(config: ModelConfig, train_win: Windows, val_win: Windows, tc: TrainCo
             idx = np.sort(order[bi * tc.batch_size : (bi + 1) * tc.batch_size])
             obs_len = int(rng.integers(config.min_obs, config.max_obs + 1))
             angles = rng.uniform(-np.pi, np.pi, len(idx)) if tc.rotate else None
-            b = window_batch(train_win, idx, obs_len, config, angles)
-            raw = model(b.enc_feats, b.enc_valid, b.first_disp, b.robot_future, b.kind)
-            loss = gaussian_nll(raw, b.target / model.target_std)
+            mirror = rng.random(len(idx)) < 0.5 if tc.mirror else None
+            b = window_batch(train_win, idx, obs_len, config, angles, mirror)
+            raw = model(*b.model_inputs())
+            w = None if weights is None else torch.from_numpy(weights[idx]).view(-1, 1).expand(-1, raw.shape[1])
+            loss = gaussian_nll(raw, b.target / model.target_std, w)
             opt.zero_grad()
             loss.backward()
             if tc.grad_clip:

@@ -1,4 +1,11 @@
-"""`sumo-crowd evaluate-predictor`: ADE/FDE of response-RNN checkpoints vs constant velocity (Experiment 1)."""
+"""`sumo-crowd evaluate-predictor`: ADE/FDE of response-RNN checkpoints vs constant velocity (Experiment 1),
+per dataset, with clip-bootstrap intervals for every difference.
+
+Each dataset of --data (DUT, CITR, simulated tracks: the split strata) is scored on the clips the
+checkpoints were not trained on: where they saw that dataset, every clip outside their training and
+validation clips (their held-out fold, plus any clip the split never saw); where they never saw it,
+all of its clips. --all scores every clip of every dataset.
+"""
 
 from __future__ import annotations
 
@@ -13,23 +20,58 @@ def register(subparsers) -> None:
                               description=__doc__)
     p.add_argument("--checkpoint", nargs="+", default=None, metavar="CKPT",
                    help="checkpoint(s) (CKPT.pt + CKPT.json), one per lookahead; default: the shipped models")
-    p.add_argument("--data", nargs="+", default=["dut"], metavar="PATH",
-                   help="Parquet track files/folders, 'dut' or a VCI DUT folder (default: dut)")
-    p.add_argument("--out", required=True, metavar="DIR", help="writes metrics.csv, metrics.md, fig_ade_fde.png")
+    p.add_argument("--data", nargs="+", default=["dut"], metavar="SPEC",
+                   help="any mix of 'dut', 'citr', dut=DIR, citr=DIR (@FPS to give the frame rate) and Parquet "
+                        "track files/folders (default: dut)")
+    p.add_argument("--out", required=True, metavar="DIR",
+                   help="writes metrics.csv, diffs.csv, metrics.md and fig_ade_fde_<dataset>.png")
     p.add_argument("--all", action="store_true",
-                   help="evaluate on every clip of --data (data the models never saw) instead of the held-out fold")
+                   help="evaluate on every clip of --data, also the ones the models were trained on")
+    p.add_argument("--bootstrap", type=int, default=2000, help="bootstrap replicates over clips (default 2000)")
     p.add_argument("--dut-dir", default=None, help="VCI DUT folder used for 'dut'")
+    p.add_argument("--citr-dir", default=None, help="VCI CITR folder used for 'citr'")
     p.add_argument("--threads", type=int, default=2)
     p.set_defaults(func=run)
+
+
+def _seen(metas) -> list[set]:
+    """Per checkpoint, the clips it was trained or validated on."""
+    return [set(m.get("split", {}).get("train", [])) | set(m.get("split", {}).get("val", [])) for _, m in metas]
+
+
+def _scopes(win, metas, use_all: bool):
+    """-> [(dataset, scope text, clips to score)] per split stratum of the windows."""
+    from planner.predictors.sequences import source_of
+
+    clips = sorted(set(win.clips))
+    seen = _seen(metas)
+    out = []
+    for ds in sorted({source_of(c) for c in clips}):
+        mine = [c for c in clips if source_of(c) == ds]
+        if use_all:
+            out.append((ds, f"all {len(mine)} clips (--all)", mine))
+            continue
+        unseen = [{c for c in mine if c not in s} for s in seen]
+        if any(u != unseen[0] for u in unseen):
+            raise UserError(f"the checkpoints were trained on different {ds} clips: evaluate them separately or use --all")
+        test = sorted(unseen[0])
+        if not test:
+            raise UserError(f"the checkpoints were trained on every {ds} clip of --data: nothing held out (use --all)")
+        never = len(test) == len(mine)
+        out.append((ds, f"{'all ' if never else ''}{len(test)} of {len(mine)} clips "
+                        f"{'(a dataset the models never saw)' if never else 'held out from training'}", test))
+    return out
 
 
 def run(args) -> int:
     import torch
 
     from planner.predictors import checkpoint, defaults
-    from planner.predictors.evaluate import evaluate_models, to_markdown, write_outputs
+    from planner.predictors.evaluate import compare_models, evaluate_models, window_errors, write_outputs
     from planner.predictors.pipeline import prepare, select
 
+    if args.bootstrap < 100:
+        raise UserError(f"--bootstrap must be at least 100, got {args.bootstrap}")
     torch.set_num_threads(max(1, args.threads))
     paths = args.checkpoint
     if not paths:
@@ -48,25 +90,21 @@ def run(args) -> int:
         models[la] = model
         metas.append((Path(p), meta))
     try:
-        win, desc = prepare(args.data, args.dut_dir)
+        win, desc = prepare(args.data, args.dut_dir, citr_dir=args.citr_dir)
     except ValueError as exc:
         raise UserError(str(exc)) from None
-    scope = "all clips of the data"
-    if not args.all:
-        present = set(win.clips)
-        tests = {tuple(sorted(set(m.get("split", {}).get("test", [])) & present)) for _, m in metas}
-        if len(tests) != 1:
-            raise UserError("the checkpoints hold out different clips of this data: evaluate them separately or use --all")
-        test = list(next(iter(tests)))
-        if not test:
-            raise UserError("--data holds none of the checkpoints' held-out clips; use --all for data the models never saw")
-        win = select(win, test)
-        scope = f"the held-out fold ({len(test)} clips)"
-    df = evaluate_models(models, win)
-    if df.n.max() == 0:
+    results = []
+    for ds, scope, clips in _scopes(win, metas, args.all):
+        w = select(win, clips)
+        errors = window_errors(models, w)
+        if len(errors[0]) == 0:
+            print(f"{ds}: no window has the robot's positions for all lookaheads evaluated; skipped", file=sys.stderr)
+            continue
+        results.append({"dataset": ds, "scope": scope, "metrics": evaluate_models(models, w, errors),
+                        "diffs": compare_models(models, w, errors, n_boot=args.bootstrap)})
+    if not results:
         raise UserError("no window has the robot's positions for all lookaheads evaluated")
-    title = f"Predictor ADE/FDE on {scope}, data {desc['hash']}"
-    out = write_outputs(df, Path(args.out), title)
-    print(to_markdown(df))
-    print(f"wrote {out['csv']}, {out['md']}, {out['png']}", file=sys.stderr)
+    out = write_outputs(results, Path(args.out), f"Predictor ADE/FDE, data {desc['hash']}")
+    print(out["md"].read_text())
+    print(f"wrote {out['csv']}, {out['diffs']}, {out['md']}, {', '.join(map(str, out['png']))}", file=sys.stderr)
     return 0

@@ -24,7 +24,8 @@ def _lookahead(text: str):
 def register(subparsers) -> None:
     p = subparsers.add_parser("train", help="train the response-RNN predictor", description=__doc__)
     p.add_argument("--data", nargs="+", required=True, metavar="PATH",
-                   help="Parquet track files or folders, 'dut', or a VCI DUT folder")
+                   help="any mix of 'dut', 'citr', dut=DIR, citr=DIR (VCI folders; add @FPS to give the frame "
+                        "rate instead of detecting it) and Parquet track files or folders (e.g. from collect)")
     p.add_argument("--lookahead", type=_lookahead, default=1, help="robot lookahead dt in steps (0..5) or 'none'")
     p.add_argument("--epochs", type=positive_int, default=30)
     p.add_argument("--out", required=True, metavar="CKPT", help="checkpoint path (writes CKPT.pt and CKPT.json)")
@@ -40,7 +41,13 @@ def register(subparsers) -> None:
     p.add_argument("--no-rotate", action="store_true", help="no random-rotation augmentation")
     p.add_argument("--no-kind", action="store_true", help="no agent-kind (pedestrian/vehicle) input")
     p.add_argument("--no-residual", action="store_true", help="predict offsets directly, not as residuals on constant velocity")
+    p.add_argument("--robot-vel", action="store_true", help="robot input also holds the robot's displacement per step")
+    p.add_argument("--robot-prox", action="store_true", help="robot input also holds a close-range vector towards the robot")
+    p.add_argument("--mirror", action="store_true", help="also reflect half the training samples (augmentation)")
+    p.add_argument("--close-weight", type=float, default=0.0,
+                   help="extra loss weight for windows within 2 m of the robot (0: none)")
     p.add_argument("--dut-dir", default=None, help="VCI DUT folder used for 'dut' (default: $SUMO_CROWD_DUT_DIR or ../shared/data/vci-dut)")
+    p.add_argument("--citr-dir", default=None, help="VCI CITR folder used for 'citr' (default: $SUMO_CROWD_CITR_DIR or ../shared/data/vci-citr)")
     p.add_argument("--threads", type=positive_int, default=1, help="torch threads (1 is fastest on a busy 2-core machine)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=run)
@@ -49,12 +56,16 @@ def register(subparsers) -> None:
 def run(args) -> int:
     from planner.predictors.pipeline import train_checkpoint
 
+    if not 0.0 <= args.close_weight <= 100.0:
+        raise UserError(f"--close-weight must be 0..100, got {args.close_weight}")
     try:
         result = train_checkpoint(
             data=args.data, lookahead=args.lookahead, epochs=args.epochs, out=args.out, seed=args.seed,
             split_seed=args.split_seed, test_fold=args.test_fold, hidden=args.hidden, batch_size=args.batch_size,
             lr=args.lr, patience=args.patience, max_batches=args.max_batches, stride=args.stride,
             rotate=not args.no_rotate, use_kind=not args.no_kind, residual_cv=not args.no_residual, dut_dir=args.dut_dir, threads=args.threads, progress=not args.quiet,
+            citr_dir=args.citr_dir, robot_vel=args.robot_vel, robot_prox=args.robot_prox, mirror=args.mirror,
+            close_weight=args.close_weight,
             command=" ".join(["sumo-crowd", "train", *sys.argv[2:]]) if sys.argv[1:2] == ["train"] else None,
         )
     except ValueError as exc:

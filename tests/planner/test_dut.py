@@ -4,21 +4,11 @@ import pytest
 
 from planner.predictors import dut
 from planner.tracks import TRACK_COLUMNS
+from vci_testkit import write_clip
 
 
 def _write_clip(folder, name="intersection_01", frames=120):
-    f = np.arange(1, frames + 1)
-    t = (f - 1) / dut.FPS
-    ped = pd.DataFrame({"id": 0, "frame": f, "label": "ped", "x_est": 1.0 * t, "y_est": 2.0,
-                        "vx_est": 1.0, "vy_est": 0.0})
-    ped2 = pd.DataFrame({"id": 1, "frame": f[:30], "label": "ped", "x_est": 5.0, "y_est": 0.5 * t[:30],
-                         "vx_est": 0.0, "vy_est": 0.5})
-    car = pd.DataFrame({"id": 0, "frame": f, "label": "veh", "x_est": 3.0 * t, "y_est": -2.0,
-                        "psi_est": 0.0, "vel_est": 3.0})
-    parked = pd.DataFrame({"id": 1, "frame": f, "label": "veh", "x_est": 10.0, "y_est": 10.0,
-                           "psi_est": 1.0, "vel_est": 0.0})
-    pd.concat([ped, ped2]).to_csv(folder / f"{name}_traj_ped_filtered.csv", index=False)
-    pd.concat([car, parked]).to_csv(folder / f"{name}_traj_veh_filtered.csv", index=False)
+    write_clip(folder, name, frames, fps=dut.NOMINAL_FPS)
 
 
 def test_resampled_to_5hz_with_moving_car_as_robot(tmp_path):
@@ -33,7 +23,7 @@ def test_resampled_to_5hz_with_moving_car_as_robot(tmp_path):
     assert np.allclose(p.x.to_numpy(), 0.2 * p.step.to_numpy(), atol=1e-6)  # 1 m/s walker
     r = df[df.agent_id == "robot"].sort_values("step")
     assert np.allclose(r.vx, 3.0) and np.allclose(r.x, 0.6 * r.step)
-    assert len(df[df.agent_id == "ped1"]) == int(29 / dut.FPS / 0.2) + 1  # short track not extrapolated
+    assert len(df[df.agent_id == "ped1"]) == int(29 / dut.NOMINAL_FPS / 0.2) + 1  # short track not extrapolated
 
 
 def test_gap_is_not_bridged(tmp_path):
@@ -44,7 +34,7 @@ def test_gap_is_not_bridged(tmp_path):
     ped.to_csv(ped_csv, index=False)
     p = dut.load_dut(tmp_path).query("agent_id == 'ped0'")
     t = p.t.to_numpy()
-    assert not ((t > 40 / dut.FPS) & (t < 69 / dut.FPS)).any()
+    assert not ((t > 40 / dut.NOMINAL_FPS) & (t < 69 / dut.NOMINAL_FPS)).any()
 
 
 def test_missing_and_malformed_folders_name_the_path(tmp_path):
