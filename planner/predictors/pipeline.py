@@ -37,7 +37,8 @@ def select(win: Windows, clips) -> Windows:
 def train_checkpoint(data, lookahead, epochs, out, seed=0, split_seed=0, test_fold=0, hidden=64, batch_size=256,
                      lr=2e-3, patience=4, max_batches=None, stride=1, rotate=True, dut_dir=None, threads=2,
                      progress=True, command=None, use_kind=True, residual_cv=True, citr_dir=None,
-                     robot_vel=False, robot_prox=False, mirror=False, close_weight=0.0) -> dict:
+                     robot_vel=False, robot_prox=False, mirror=False, close_weight=0.0,
+                     robot_zero_init=False) -> dict:
     win, desc = prepare(data, dut_dir, stride, citr_dir)
     split = split_clips(win.clips, seed=split_seed, test_fold=test_fold)
     known = win.robot_known(lookahead)
@@ -51,7 +52,7 @@ def train_checkpoint(data, lookahead, epochs, out, seed=0, split_seed=0, test_fo
                       robot_vel=robot_vel and uses_robot, robot_prox=robot_prox and uses_robot)
     tc = TrainConfig(epochs=epochs, batch_size=batch_size, lr=lr, patience=patience, rotate=rotate,
                      max_batches_per_epoch=max_batches, seed=seed, threads=threads, mirror=mirror,
-                     close_weight=close_weight)
+                     close_weight=close_weight, robot_zero_init=robot_zero_init)
     res = train(cfg, tr, va, tc, progress=progress)
     meta = {
         "data": {**desc, "windows_used": int(known.sum()), "stride": stride},
@@ -60,6 +61,7 @@ def train_checkpoint(data, lookahead, epochs, out, seed=0, split_seed=0, test_fo
         "validation": {**res.val_metrics, "best_epoch": res.best_epoch},
         "training": {"seed": seed, "epochs": epochs, "batch_size": batch_size, "lr": lr, "patience": patience,
                      "rotate": rotate, "mirror": mirror, "close_weight": close_weight,
+                     "robot_zero_init": robot_zero_init,
                      "max_batches": max_batches, "seconds": round(res.seconds, 1),
                      "history": res.history, "command": command},
     }

@@ -35,6 +35,7 @@ class TrainConfig:
     mirror: bool = False  # also reflect half the samples (x axis) before the rotation
     close_weight: float = 0.0  # loss weight 1 + this for windows within close_radius of the robot
     close_radius: float = 2.0  # metres, ground-truth distance to the robot's footprint (evaluate.robot_distance)
+    robot_zero_init: bool = False  # robot input weights start at 0: the model starts as a no-robot model
 
 
 @dataclass
@@ -74,6 +75,9 @@ def train(config: ModelConfig, train_win: Windows, val_win: Windows, tc: TrainCo
     with torch.random.fork_rng(devices=[]):
         torch.manual_seed(int(rng.integers(2**31)))
         model = ResponseRNN(config)
+    if tc.robot_zero_init and config.uses_robot:
+        with torch.no_grad():
+            model.embed[0].weight[:, 2 : 2 + config.robot_dim] = 0.0
     model.set_normalisation(*normalisation(train_win, config.lookahead, config.use_kind, config.robot_vel,
                                            config.robot_prox))
     weights = None
