@@ -18,7 +18,7 @@ import pandas as pd
 import torch
 
 from planner.predictors.bootstrap import relative_difference
-from planner.predictors.features import constant_velocity
+from planner.predictors.features import constant_velocity, from_frame
 from planner.predictors.response_rnn import ResponseRNN
 from planner.predictors.sequences import OBS, PRED, Windows, window_batch
 
@@ -60,7 +60,8 @@ def predict_means(model: ResponseRNN, win: Windows, batch_size: int = 4096) -> n
         for i in range(0, len(win), batch_size):
             b = window_batch(win, slice(i, i + batch_size), OBS, model.config)
             raw = model(*b.model_inputs())
-            out.append((raw[..., :2] * model.target_std + b.p0.unsqueeze(1)).numpy())
+            mu = raw[..., :2] * model.target_std + b.p0.unsqueeze(1)
+            out.append((mu if b.frame is None else from_frame(mu, b.frame)).numpy())
     return np.concatenate(out) if out else np.zeros((0, PRED, 2))
 
 

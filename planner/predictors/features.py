@@ -62,6 +62,43 @@ def encoder_features(x_hist: torch.Tensor, r_enc: torch.Tensor | None, kind: tor
     return torch.nan_to_num(feats, nan=0.0), valid, first, p0
 
 
+MIN_HEADING_DISP = 1e-3  # m per step: slower agents keep the world frame (no heading to align with)
+
+
+def heading_frame(disp: torch.Tensor) -> torch.Tensor:
+    """(..., 2) last displacement -> (..., 2) (cos, sin) of the agent's heading; (1, 0) when it stands
+    (or is unknown). ``to_frame(x, f)`` rotates world vectors into that frame, ``from_frame`` back."""
+    d = torch.nan_to_num(disp, nan=0.0)
+    n = torch.linalg.norm(d, dim=-1, keepdim=True)
+    moving = n > MIN_HEADING_DISP
+    unit = torch.where(moving, d / n.clamp_min(MIN_HEADING_DISP), torch.zeros_like(d))
+    return unit + torch.where(moving, torch.zeros_like(d), torch.tensor([1.0, 0.0], dtype=d.dtype))
+
+
+def to_frame(x: torch.Tensor, frame: torch.Tensor) -> torch.Tensor:
+    """World vectors x (B, ..., 2) -> the frames (B, 2) of each row: R(-theta) x."""
+    c, s = (frame[:, i].view(-1, *([1] * (x.dim() - 2))) for i in (0, 1))
+    return torch.stack([c * x[..., 0] + s * x[..., 1], -s * x[..., 0] + c * x[..., 1]], dim=-1)
+
+
+def from_frame(x: torch.Tensor, frame: torch.Tensor) -> torch.Tensor:
+    """Frame vectors x (B, ..., 2) -> world: R(theta) x."""
+    c, s = (frame[:, i].view(-1, *([1] * (x.dim() - 2))) for i in (0, 1))
+    return torch.stack([c * x[..., 0] - s * x[..., 1], s * x[..., 0] + c * x[..., 1]], dim=-1)
+
+
+def rotate_gaussian(sigma: torch.Tensor, rho: torch.Tensor, frame: torch.Tensor):
+    """Bivariate Gaussians (sigma (M, 2), rho (M,)) given in the frames (M, 2) -> world (sigma, rho)."""
+    c, s = frame[:, 0], frame[:, 1]
+    a, b = sigma[:, 0] ** 2, sigma[:, 1] ** 2
+    cxy = rho * sigma[:, 0] * sigma[:, 1]
+    xx = c * c * a - 2 * c * s * cxy + s * s * b
+    yy = s * s * a + 2 * c * s * cxy + c * c * b
+    xy = c * s * (a - b) + (c * c - s * s) * cxy
+    sx, sy = xx.clamp_min(1e-12).sqrt(), yy.clamp_min(1e-12).sqrt()
+    return torch.stack([sx, sy], dim=-1), (xy / (sx * sy)).clamp(-0.999999, 0.999999)
+
+
 def robot_positions_with_lookahead(robot_hist: np.ndarray, dt: int) -> np.ndarray:
     """(H, 2) robot history -> (H, 2) robot position at t + dt for each history row t.
 

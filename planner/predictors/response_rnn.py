@@ -14,6 +14,9 @@ Coordinates (chosen for generalisation across scenes, see docs/predictor.md):
 * with ``robot_vel`` the robot input also holds the robot's displacement over the step being predicted
   (r_{t+1} - r_t: its speed and heading, known inside a search tree), with ``robot_prox`` a close-range
   vector towards the robot (``features.robot_columns``); both default off (older checkpoints);
+* with ``agent_frame`` all of a sample (inputs, outputs) is rotated into the agent's heading frame at T
+  (its last displacement along +x), so "robot ahead / to the left" is the same input for every walking
+  direction; predictions are rotated back to the world (``features.from_frame``);
 * with ``use_kind`` a last input column says whether the agent is a vehicle (1) or a pedestrian (0);
 * inputs are normalised with per-feature mean/std, outputs scaled by one scalar ``target_std``; the
   statistics are part of the model (buffers) and of its checkpoint.
@@ -54,6 +57,7 @@ class ModelConfig:
     residual_cv: bool = False
     robot_vel: bool = False
     robot_prox: bool = False
+    agent_frame: bool = False
 
     @property
     def uses_robot(self) -> bool:

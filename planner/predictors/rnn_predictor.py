@@ -14,9 +14,12 @@ import torch
 
 from planner.predictors.features import (
     encoder_features,
+    heading_frame,
     robot_columns,
     robot_positions_with_lookahead,
     robot_step_displacements,
+    rotate_gaussian,
+    to_frame,
 )
 from planner.predictors.response_rnn import LOG_SIGMA_MAX, LOG_SIGMA_MIN, RHO_MAX, ResponseRNN
 from planner.types import VEHICLE, Gaussians, Observation
@@ -31,7 +34,8 @@ class RNNStates:
     (predicted mean) positions, world frame; p0: (N, 2) the agents' observed positions at the root;
     bias: (N, embed) per-agent embedding bias holding the agent-kind input (``use_kind`` models) or None;
     base: (K, N, 2) constant-velocity position at the node's depth (``residual_cv`` models: the mean is
-    base + residual); vel: (N, 2) the agents' last observed displacement per step.
+    base + residual); vel: (N, 2) the agents' last observed displacement per step; frame: (N, 2) cos, sin
+    of each agent's heading frame (``agent_frame`` models: the network sees and predicts in that frame).
     """
 
     h: torch.Tensor
@@ -42,6 +46,7 @@ class RNNStates:
     bias: torch.Tensor | None = None
     base: torch.Tensor | None = None
     vel: torch.Tensor | None = None
+    frame: torch.Tensor | None = None
 
     @property
     def k(self) -> int:
@@ -60,7 +65,7 @@ class RNNStatePool:
             raise ValueError(f"root state must hold one node, got {root.k}")
         n, layers, hid = root.n, root.h.shape[0], root.h.shape[-1]
         self.capacity, self.n, self.p0, self.hid, self.bias = int(capacity), n, root.p0, hid, root.bias
-        self.vel = root.vel
+        self.vel, self.frame = root.vel, root.frame
         # Uninitialised on purpose: a node's slot is written (expansion) before it is ever read, and
         # zeroing ~20k nodes x N agents x 2 x 2 x 64 floats costs up to a second per decision.
         self.base = None if root.base is None else torch.empty(capacity, n, 2)
@@ -77,7 +82,7 @@ class RNNStatePool:
             raise ValueError(f"root must hold 1 node x {self.n} agents, got {root.k} x {root.n}")
         if (root.base is None) != (self.base is None):
             raise ValueError("root state and pool disagree on the constant-velocity base")
-        self.p0, self.bias, self.vel = root.p0, root.bias, root.vel
+        self.p0, self.bias, self.vel, self.frame = root.p0, root.bias, root.vel, root.frame
         self.write(np.array([0]), root)
 
     def _index(self, nodes) -> torch.Tensor:
@@ -98,6 +103,7 @@ class RNNStatePool:
             bias=self.bias,
             base=None if self.base is None else self.base.index_select(0, idx),
             vel=self.vel,
+            frame=self.frame,
         )
 
     def write(self, nodes, states: RNNStates) -> None:
@@ -111,6 +117,14 @@ class RNNStatePool:
         self.pos.index_copy_(0, idx, states.pos)
         if self.base is not None:
             self.base.index_copy_(0, idx, states.base)
+
+
+def _frame_kn(x: torch.Tensor, frame: torch.Tensor, inverse: bool = False) -> torch.Tensor:
+    """(K, N, 2) vectors rotated by each agent's frame (N, 2): frame -> world, or world -> frame."""
+    c, s = frame[:, 0].view(1, -1), frame[:, 1].view(1, -1)
+    if inverse:
+        s = -s
+    return torch.stack([c * x[..., 0] - s * x[..., 1], s * x[..., 0] + c * x[..., 1]], dim=-1)
 
 
 class RNNPredictor:
@@ -186,15 +200,25 @@ class RNNPredictor:
                     r_enc = torch.cat([r_enc, r_enc], dim=1)
                 if r_vel is not None:
                     r_vel = torch.cat([r_vel, r_vel], dim=1)
+            frame = None
+            if cfg.agent_frame:  # issue 10: the network works in each agent's heading frame
+                frame = heading_frame(x[:, -1] - x[:, -2])
+                p0_world, first_world = x[:, -1].clone(), torch.nan_to_num(x[:, -1] - x[:, -2])
+                x = to_frame(x, frame)
+                r_enc = None if r_enc is None else to_frame(r_enc, frame)
+                r_vel = None if r_vel is None else to_frame(r_vel, frame)
             feats, valid, first, p0 = encoder_features(x, r_enc, kind, r_vel, cfg.robot_prox)
             h, c = self.model.encode(feats, valid)
             agent_in = self.model.normalise_agent(first)
             bias = None if kind is None else self._b_in + kind * self._w_kind
         p0 = p0.clone()
+        if frame is not None:  # the states' positions stay in the world frame
+            p0, first = p0_world, first_world
         base = vel = None
         if cfg.residual_cv:
             base, vel = p0.view(1, n, 2).clone(), first.clone()
-        return RNNStates(h=h, c=c, agent_in=agent_in, pos=p0.view(1, n, 2).clone(), p0=p0, bias=bias, base=base, vel=vel)
+        return RNNStates(h=h, c=c, agent_in=agent_in, pos=p0.view(1, n, 2).clone(), p0=p0, bias=bias, base=base, vel=vel,
+                         frame=frame)
 
     def root(self, obs: Observation) -> RNNStates:
         return self.encode(obs.agent_history, obs.robot_history, np.asarray(obs.agent_kind) == VEHICLE)
@@ -221,11 +245,14 @@ class RNNPredictor:
                 r = self._robot(np.asarray(robot_now), np.asarray(robot_next))
                 r = torch.from_numpy(np.ascontiguousarray(r, dtype=np.float32)).view(k, 1, 2)
                 rel = r - states.pos
-                if self.config.robot_vel or self.config.robot_prox:  # richer robot input (issue 10)
+                if self.config.robot_vel or self.config.robot_prox or states.frame is not None:  # issue 10
                     vel = None
                     if self.config.robot_vel:
                         v = np.asarray(robot_next, dtype=np.float32) - np.asarray(robot_now, dtype=np.float32)
-                        vel = torch.from_numpy(np.ascontiguousarray(v)).view(k, 1, 2)
+                        vel = torch.from_numpy(np.ascontiguousarray(v)).view(k, 1, 2).expand(k, n, 2)
+                    if states.frame is not None:
+                        rel = _frame_kn(rel, states.frame, inverse=True)
+                        vel = None if vel is None else _frame_kn(vel, states.frame, inverse=True)
                     rel = robot_columns(rel, vel, self.config.robot_prox)
                 x = torch.cat([states.agent_in, rel.reshape(k * n, -1)], dim=1)
             else:
@@ -237,17 +264,23 @@ class RNNPredictor:
             out, (h, c) = self.model.decoder(e.unsqueeze(0), (states.h, states.c))
             g = torch.addmm(self._b_out, out[0], self._w_out_t)
             base = None
+            off = g[:, :2].view(k, n, 2)
+            if states.frame is not None:
+                off = _frame_kn(off, states.frame)
             if states.base is None:
-                mu = g[:, :2].view(k, n, 2) + states.p0
+                mu = off + states.p0
             else:
                 base = states.base + states.vel
-                mu = g[:, :2].view(k, n, 2) + base
+                mu = off + base
             sigma = g[:, 2:4].clamp(self._ls_lo, self._ls_hi).exp_()
             rho = torch.tanh(g[:, 4]).mul_(RHO_MAX)
+            if states.frame is not None:
+                sigma, rho = rotate_gaussian(sigma, rho, states.frame.repeat(k, 1))
             zeros = self._zeros.get(k * n)
             if zeros is None:
                 zeros = self._zeros[k * n] = torch.zeros(k * n, 2)
-            new = RNNStates(h=h, c=c, agent_in=zeros, pos=mu, p0=states.p0, bias=states.bias, base=base, vel=states.vel)
+            new = RNNStates(h=h, c=c, agent_in=zeros, pos=mu, p0=states.p0, bias=states.bias, base=base, vel=states.vel,
+                            frame=states.frame)
             g = Gaussians(mu=mu.numpy().copy(), sigma=sigma.view(k, n, 2).numpy(), rho=rho.view(k, n).numpy())
         return new, g
 

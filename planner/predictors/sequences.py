@@ -16,7 +16,7 @@ import numpy as np
 import pandas as pd
 import torch
 
-from planner.predictors.features import encoder_features
+from planner.predictors.features import encoder_features, heading_frame, to_frame
 from planner.tracks import ROBOT_ID
 
 OBS, PRED, MAX_LOOKAHEAD = 20, 8, 5
@@ -149,6 +149,7 @@ class Batch:
     p0: torch.Tensor
     kind: torch.Tensor | None = None  # (B, 1) is-vehicle flag, for use_kind models
     robot_vel: torch.Tensor | None = None  # (B, PRED, 2) robot displacement per decoder step (robot_vel models)
+    frame: torch.Tensor | None = None  # (B, 2) cos, sin of the agent frame (agent_frame models): world = R(frame) local
 
     def model_inputs(self) -> tuple:
         """The positional arguments of ``ResponseRNN.forward``."""
@@ -157,11 +158,14 @@ class Batch:
 
 def make_batch(agent: np.ndarray, robot: np.ndarray, obs_len: int, lookahead: int | None,
                angles: np.ndarray | None = None, is_vehicle: np.ndarray | None = None,
-               robot_vel: bool = False, robot_prox: bool = False, mirror: np.ndarray | None = None) -> Batch:
+               robot_vel: bool = False, robot_prox: bool = False, mirror: np.ndarray | None = None,
+               agent_frame: bool = False) -> Batch:
     """Slice windows to ``obs_len`` observed positions and build model inputs (optionally rotated by
     ``angles`` and, where ``mirror`` (B,) is True, reflected in the x axis first).
     ``is_vehicle`` (B,) adds the agent-kind input (models with ``use_kind``); ``robot_vel`` /
-    ``robot_prox`` the robot's step displacement / close-range columns (see ``features.robot_columns``)."""
+    ``robot_prox`` the robot's step displacement / close-range columns (see ``features.robot_columns``);
+    ``agent_frame`` expresses everything in the agent's heading frame at T (``features.heading_frame``;
+    ``Batch.frame`` rotates predictions back)."""
     a = torch.from_numpy(np.ascontiguousarray(agent))
     r = torch.from_numpy(np.ascontiguousarray(robot))
     if angles is not None or mirror is not None:
@@ -173,6 +177,10 @@ def make_batch(agent: np.ndarray, robot: np.ndarray, obs_len: int, lookahead: in
             rot = rot * torch.stack([torch.ones_like(flip), flip], -1).unsqueeze(1)  # rot @ diag(1, flip)
         a = torch.einsum("bij,btj->bti", rot, a)
         r = torch.einsum("bij,btj->bti", rot, r)
+    frame = None
+    if agent_frame:
+        frame = heading_frame(a[:, OBS - 1] - a[:, OBS - 2])
+        a, r = to_frame(a, frame), to_frame(r, frame)
     x_hist = a[:, OBS - obs_len : OBS]
     r_enc = rf = rv_enc = rv = None
     if lookahead is not None:
@@ -185,7 +193,7 @@ def make_batch(agent: np.ndarray, robot: np.ndarray, obs_len: int, lookahead: in
     if lookahead is not None:
         rf = r[:, OBS - 1 + lookahead : OBS - 1 + lookahead + PRED] - p0.unsqueeze(1)
     target = a[:, OBS:] - p0.unsqueeze(1)
-    return Batch(feats, valid, first, rf, target, p0, kind, rv)
+    return Batch(feats, valid, first, rf, target, p0, kind, rv, frame)
 
 
 def window_batch(win: Windows, idx, obs_len: int, config, angles: np.ndarray | None = None,
@@ -193,14 +201,15 @@ def window_batch(win: Windows, idx, obs_len: int, config, angles: np.ndarray | N
     """make_batch for the windows ``idx`` with the inputs a model of ``config`` needs."""
     veh = win.is_vehicle[idx] if config.use_kind else None
     return make_batch(win.agent[idx], win.robot[idx], obs_len, config.lookahead, angles, veh,
-                      config.robot_vel, config.robot_prox, mirror)
+                      config.robot_vel, config.robot_prox, mirror, config.agent_frame)
 
 
 def normalisation(win: Windows, lookahead: int | None, use_kind: bool = False, robot_vel: bool = False,
-                  robot_prox: bool = False) -> tuple[np.ndarray, np.ndarray, float]:
+                  robot_prox: bool = False, agent_frame: bool = False) -> tuple[np.ndarray, np.ndarray, float]:
     """(in_mean, in_std, target_std) over training windows at the longest encoder length.
     The agent-kind flag (last column with ``use_kind``) is left as is: mean 0, std 1."""
-    b = make_batch(win.agent, win.robot, OBS, lookahead, robot_vel=robot_vel, robot_prox=robot_prox)
+    b = make_batch(win.agent, win.robot, OBS, lookahead, robot_vel=robot_vel, robot_prox=robot_prox,
+                   agent_frame=agent_frame)
     f = b.enc_feats[b.enc_valid]
     mean, std = f.mean(0).numpy(), f.std(0).numpy()
     if use_kind:

@@ -5,17 +5,17 @@ import numpy as np
 import pytest
 import torch
 
-from planner.predictors.features import PROX_SCALE_M, robot_columns, robot_dim
+from planner.predictors.features import PROX_SCALE_M, from_frame, robot_columns, robot_dim, rotate_gaussian
 from planner.predictors.response_rnn import ModelConfig, ResponseRNN
 from planner.predictors.rnn_predictor import RNNPredictor
 from planner.predictors.sequences import OBS, PRED, make_batch
 from planner.types import Observation
 
 
-def _model(lookahead=1, vel=True, prox=True, kind=True, residual=True, seed=0):
+def _model(lookahead=1, vel=True, prox=True, kind=True, residual=True, seed=0, frame=False):
     torch.manual_seed(seed)
     cfg = ModelConfig(lookahead=lookahead, hidden=16, embed=16, use_kind=kind, residual_cv=residual,
-                      robot_vel=vel, robot_prox=prox)
+                      robot_vel=vel, robot_prox=prox, agent_frame=frame)
     m = ResponseRNN(cfg)
     d = cfg.in_dim
     mean = np.array([0.1, -0.05, 2.0, 1.0, 0.3, -0.2, 0.05, 0.1, 0.0])
@@ -37,19 +37,28 @@ def _scene(seed=0, n=4):
     return hist, robot
 
 
-@pytest.mark.parametrize("vel,prox", [(True, True), (True, False), (False, True)])
-def test_fused_step_matches_training_forward(vel, prox):
-    model = _model(vel=vel, prox=prox)
+@pytest.mark.parametrize("vel,prox,frame,residual", [(True, True, False, True), (True, False, False, True),
+                                                     (False, True, False, True), (True, True, True, True),
+                                                     (False, False, True, True), (True, False, True, False)])
+def test_fused_step_matches_training_forward(vel, prox, frame, residual):
+    model = _model(vel=vel, prox=prox, frame=frame, residual=residual)
     hist, robot = _scene()
     n = len(hist)
     agent = np.concatenate([hist, np.zeros((n, PRED, 2))], 1).astype(np.float32)
     rob = np.broadcast_to(robot, (n,) + robot.shape).astype(np.float32)
     kind = np.array([0, 1, 0, 0], np.float32)
-    b = make_batch(agent, rob, OBS, 1, is_vehicle=kind, robot_vel=vel, robot_prox=prox)
+    b = make_batch(agent, rob, OBS, 1, is_vehicle=kind, robot_vel=vel, robot_prox=prox, agent_frame=frame)
     with torch.no_grad():
         raw = model(*b.model_inputs())
-    mu_ref = (raw[..., :2] * model.target_std + b.p0.unsqueeze(1)).numpy()
-    sig_ref = (torch.exp(raw[..., 2:4]) * model.target_std).numpy()
+    mu = raw[..., :2] * model.target_std + b.p0.unsqueeze(1)
+    sig = torch.exp(raw[..., 2:4]) * model.target_std
+    rho = torch.tanh(raw[..., 4]) * 0.995
+    if frame:
+        mu = from_frame(mu, b.frame)
+        f = b.frame.repeat_interleave(PRED, 0)
+        sig, rho = rotate_gaussian(sig.reshape(-1, 2), rho.reshape(-1), f)
+        sig, rho = sig.view(n, PRED, 2), rho.view(n, PRED)
+    mu_ref, sig_ref, rho_ref = mu.numpy(), sig.numpy(), rho.numpy()
 
     pred = RNNPredictor(model)
     obs = Observation(t=0.0, robot=np.array([*robot[OBS - 1], 0.0, 1.5]), goal=np.array([10.0, 0.0]),
@@ -61,6 +70,7 @@ def test_fused_step_matches_training_forward(vel, prox):
     for j, g in enumerate(gs):
         assert np.allclose(g.mu[0], mu_ref[:, j], atol=2e-4), j
         assert np.allclose(g.sigma[0], sig_ref[:, j], rtol=2e-3, atol=1e-5), j
+        assert np.allclose(g.rho[0], rho_ref[:, j], atol=2e-3), j
 
 
 def test_robot_velocity_changes_the_prediction():
@@ -107,3 +117,28 @@ def test_mirror_reflects_before_rotating():
     assert torch.allclose(flipped.enc_feats[0, :, [0, 2]], plain.enc_feats[0, :, [0, 2]])
     assert torch.allclose(flipped.enc_feats[0, :, [1, 3]], -plain.enc_feats[0, :, [1, 3]])
     assert torch.allclose(flipped.enc_feats[1], plain.enc_feats[1])
+
+
+def test_agent_frame_batches_do_not_depend_on_the_walking_direction():
+    hist, robot = _scene(n=3)
+    agent = np.concatenate([hist, hist[:, -1:] + np.cumsum(np.full((3, PRED, 2), 0.1), 1)], 1).astype(np.float32)
+    rob = np.broadcast_to(robot, (3,) + robot.shape).astype(np.float32)
+    plain = make_batch(agent, rob, OBS, 1, robot_vel=True, robot_prox=True, agent_frame=True)
+    turned = make_batch(agent, rob, OBS, 1, np.full(3, 1.1), robot_vel=True, robot_prox=True, agent_frame=True)
+    for name in ("enc_feats", "first_disp", "target", "robot_future", "robot_vel"):
+        assert torch.allclose(getattr(plain, name), getattr(turned, name), atol=1e-4), name
+    assert torch.allclose(plain.first_disp[:, 1], torch.zeros(3), atol=1e-6) and (plain.first_disp[:, 0] > 0).all()
+
+
+def test_rotate_gaussian_matches_the_covariance_rotation():
+    sigma, rho = torch.tensor([[0.3, 0.1], [0.2, 0.5]]), torch.tensor([0.4, -0.7])
+    ang = torch.tensor([0.6, -2.0])
+    frame = torch.stack([torch.cos(ang), torch.sin(ang)], -1)
+    s2, r2 = rotate_gaussian(sigma, rho, frame)
+    for i in range(2):
+        c = torch.tensor([[sigma[i, 0] ** 2, rho[i] * sigma[i, 0] * sigma[i, 1]],
+                          [rho[i] * sigma[i, 0] * sigma[i, 1], sigma[i, 1] ** 2]])
+        rot = torch.tensor([[torch.cos(ang[i]), -torch.sin(ang[i])], [torch.sin(ang[i]), torch.cos(ang[i])]])
+        w = rot @ c @ rot.T
+        assert torch.allclose(s2[i], torch.sqrt(torch.diagonal(w)), atol=1e-6)
+        assert abs(float(r2[i]) - float(w[0, 1] / (s2[i, 0] * s2[i, 1]))) < 1e-5
