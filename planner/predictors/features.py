@@ -36,13 +36,42 @@ def robot_columns(rel: torch.Tensor, vel: torch.Tensor | None = None, prox: bool
     return torch.cat(parts, dim=-1) if len(parts) > 1 else rel
 
 
+SOCIAL_DIM = 4
+
+
+def social_features(pos: np.ndarray) -> np.ndarray:
+    """Pooled neighbour features of every agent at every time, (A, S, 2) positions (NaN unknown) ->
+    (A, S, SOCIAL_DIM): ``sum_j w_j rel_j / sqrt(d_j^2 + c^2)`` and ``sum_j w_j (v_j - v_i)`` over the
+    other agents j seen at that time, ``rel_j`` = x_j - x_i, ``d_j = |rel_j|``, ``w_j = exp(-d_j / PROX_SCALE_M)``,
+    ``v`` = displacement since the previous step (terms with an unknown v are left out). Zero with
+    nobody near, NaN where the agent itself is unknown. Used in the encoder only (histories are known
+    exactly in training and planning alike)."""
+    pos = np.asarray(pos, dtype=np.float64)
+    a, s = pos.shape[:2]
+    vel = np.full_like(pos, np.nan)
+    vel[:, 1:] = pos[:, 1:] - pos[:, :-1]
+    out = np.zeros((a, s, SOCIAL_DIM))
+    for i in range(a):
+        rel = pos - pos[i]  # (A, S, 2)
+        d = np.linalg.norm(rel, axis=-1, keepdims=True)
+        w = np.exp(-d / PROX_SCALE_M)
+        w[i] = 0.0
+        w = np.nan_to_num(w, nan=0.0)
+        out[i, :, :2] = (np.nan_to_num(rel / np.sqrt(d * d + PROX_CORE_M**2)) * w).sum(0)
+        dv = vel - vel[i]
+        out[i, :, 2:] = (np.nan_to_num(dv) * w).sum(0)
+    out[~np.isfinite(pos).all(-1)] = np.nan
+    return out
+
+
 def encoder_features(x_hist: torch.Tensor, r_enc: torch.Tensor | None, kind: torch.Tensor | None = None,
-                     r_vel: torch.Tensor | None = None, prox: bool = False):
+                     r_vel: torch.Tensor | None = None, prox: bool = False, social: torch.Tensor | None = None):
     """-> feats (B, L-2, F), valid (B, L-2) bool (a suffix per row), first_disp (B, 2), p0 (B, 2).
 
     Encoder step i (1..L-2) gets [x_i - x_{i-1}, robot_columns(r_{i+dt} - x_i, v_i)]; the decoder's
     first input is x_{L-1} - x_{L-2} (0 when unknown). ``valid`` is forced to be a suffix (left padding).
-    ``r_vel`` (B, L, 2): the robot's displacement r_{i+1} - r_i for each row i (``robot_vel`` models).
+    ``r_vel`` (B, L, 2): the robot's displacement r_{i+1} - r_i for each row i (``robot_vel`` models);
+    ``social`` (B, L, SOCIAL_DIM): ``social_features`` of each row (``social`` models), after the robot.
     ``kind`` (B, 1) is-vehicle flags become a last constant column.
     """
     disp = x_hist[:, 1:] - x_hist[:, :-1]  # (B, L-1, 2)
@@ -51,6 +80,8 @@ def encoder_features(x_hist: torch.Tensor, r_enc: torch.Tensor | None, kind: tor
     if r_enc is not None:
         vel = None if r_vel is None else r_vel[:, 1:-1]
         parts.append(robot_columns(r_enc[:, 1:-1] - x_hist[:, 1:-1], vel, prox))
+    if social is not None:
+        parts.append(social[:, 1:-1].to(enc.dtype))
     if kind is not None:
         parts.append(kind.view(-1, 1, 1).expand(-1, enc.shape[1], 1).to(enc.dtype))
     feats = torch.cat(parts, dim=-1)

@@ -38,7 +38,7 @@ def train_checkpoint(data, lookahead, epochs, out, seed=0, split_seed=0, test_fo
                      lr=2e-3, patience=4, max_batches=None, stride=1, rotate=True, dut_dir=None, threads=2,
                      progress=True, command=None, use_kind=True, residual_cv=True, citr_dir=None,
                      robot_vel=False, robot_prox=False, mirror=False, close_weight=0.0,
-                     robot_zero_init=False, agent_frame=False) -> dict:
+                     robot_zero_init=False, agent_frame=False, social=False) -> dict:
     win, desc = prepare(data, dut_dir, stride, citr_dir)
     split = split_clips(win.clips, seed=split_seed, test_fold=test_fold)
     known = win.robot_known(lookahead)
@@ -50,7 +50,7 @@ def train_checkpoint(data, lookahead, epochs, out, seed=0, split_seed=0, test_fo
     uses_robot = lookahead is not None
     cfg = ModelConfig(lookahead=lookahead, hidden=hidden, embed=hidden, use_kind=use_kind, residual_cv=residual_cv,
                       robot_vel=robot_vel and uses_robot, robot_prox=robot_prox and uses_robot,
-                      agent_frame=agent_frame)
+                      agent_frame=agent_frame, social=social)
     tc = TrainConfig(epochs=epochs, batch_size=batch_size, lr=lr, patience=patience, rotate=rotate,
                      max_batches_per_epoch=max_batches, seed=seed, threads=threads, mirror=mirror,
                      close_weight=close_weight, robot_zero_init=robot_zero_init)

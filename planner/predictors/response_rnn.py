@@ -21,7 +21,8 @@ Coordinates (chosen for generalisation across scenes, see docs/predictor.md):
 * inputs are normalised with per-feature mean/std, outputs scaled by one scalar ``target_std``; the
   statistics are part of the model (buffers) and of its checkpoint.
 
-Input layout: ``[disp_x, disp_y, (robot_x, robot_y, (robot_vx, robot_vy), (prox_x, prox_y)), (is_vehicle)]``.
+Input layout: ``[disp_x, disp_y, (robot_x, robot_y, (robot_vx, robot_vy), (prox_x, prox_y)), (social x4),
+(is_vehicle)]``.
 
 The decoder's first input is the last observed displacement; later agent inputs are zeros in the
 normalised space (zero-feed) next to the robot input, in training and inference alike.
@@ -35,7 +36,7 @@ from dataclasses import asdict, dataclass
 import torch
 from torch import nn
 
-from planner.predictors.features import robot_columns, robot_dim
+from planner.predictors.features import SOCIAL_DIM, robot_columns, robot_dim
 
 LOG_SIGMA_MIN, LOG_SIGMA_MAX = -7.0, 4.0
 RHO_MAX = 0.995
@@ -58,6 +59,7 @@ class ModelConfig:
     robot_vel: bool = False
     robot_prox: bool = False
     agent_frame: bool = False
+    social: bool = False
 
     @property
     def uses_robot(self) -> bool:
@@ -70,7 +72,7 @@ class ModelConfig:
 
     @property
     def in_dim(self) -> int:
-        return 2 + self.robot_dim + int(self.use_kind)
+        return 2 + self.robot_dim + SOCIAL_DIM * int(self.social) + int(self.use_kind)
 
     def to_dict(self) -> dict:
         return asdict(self)
@@ -152,6 +154,8 @@ class ResponseRNN(nn.Module):
             cols = robot_columns(robot_rel, robot_vel if cfg.robot_vel else None, cfg.robot_prox)
             r = slice(2, 2 + cfg.robot_dim)
             parts.append((cols - self.in_mean[r]) / self.in_std[r])
+        if cfg.social:  # neighbours are encoder-only: zeros (normalised) in the decoder, like the agent part
+            parts.append(agent_in.new_zeros(agent_in.shape[0], SOCIAL_DIM))
         if self.config.use_kind:
             parts.append(kind)
         x = torch.cat(parts, dim=-1) if len(parts) > 1 else agent_in

@@ -13,12 +13,14 @@ import numpy as np
 import torch
 
 from planner.predictors.features import (
+    SOCIAL_DIM,
     encoder_features,
     heading_frame,
     robot_columns,
     robot_positions_with_lookahead,
     robot_step_displacements,
     rotate_gaussian,
+    social_features,
     to_frame,
 )
 from planner.predictors.response_rnn import LOG_SIGMA_MAX, LOG_SIGMA_MIN, RHO_MAX, ResponseRNN
@@ -158,6 +160,9 @@ class RNNPredictor:
                 std, mean = m.in_std[r], m.in_mean[r]
                 b -= (w[:, r] * (mean / std)).sum(1)
                 w[:, r] /= std
+            if self.config.social:  # encoder-only columns: the decoder's input there is 0, drop them
+                k0 = 2 + self.config.robot_dim
+                w = torch.cat([w[:, :k0], w[:, k0 + SOCIAL_DIM :]], dim=1)
             if self.config.use_kind:  # kind enters as a per-agent bias, built at the root
                 self._w_kind = w[:, -1].clone()
                 w = w[:, :-1]
@@ -200,6 +205,11 @@ class RNNPredictor:
                     r_enc = torch.cat([r_enc, r_enc], dim=1)
                 if r_vel is not None:
                     r_vel = torch.cat([r_vel, r_vel], dim=1)
+            soc = None
+            if cfg.social:
+                soc = torch.from_numpy(social_features(hist).astype(np.float32))
+                if length < 2:
+                    soc = torch.cat([soc, soc], dim=1)
             frame = None
             if cfg.agent_frame:  # issue 10: the network works in each agent's heading frame
                 frame = heading_frame(x[:, -1] - x[:, -2])
@@ -207,7 +217,8 @@ class RNNPredictor:
                 x = to_frame(x, frame)
                 r_enc = None if r_enc is None else to_frame(r_enc, frame)
                 r_vel = None if r_vel is None else to_frame(r_vel, frame)
-            feats, valid, first, p0 = encoder_features(x, r_enc, kind, r_vel, cfg.robot_prox)
+                soc = None if soc is None else torch.cat([to_frame(soc[..., i : i + 2], frame) for i in (0, 2)], -1)
+            feats, valid, first, p0 = encoder_features(x, r_enc, kind, r_vel, cfg.robot_prox, soc)
             h, c = self.model.encode(feats, valid)
             agent_in = self.model.normalise_agent(first)
             bias = None if kind is None else self._b_in + kind * self._w_kind

@@ -16,7 +16,7 @@ import numpy as np
 import pandas as pd
 import torch
 
-from planner.predictors.features import encoder_features, heading_frame, to_frame
+from planner.predictors.features import SOCIAL_DIM, encoder_features, heading_frame, social_features, to_frame
 from planner.tracks import ROBOT_ID
 
 OBS, PRED, MAX_LOOKAHEAD = 20, 8, 5
@@ -36,13 +36,15 @@ class Windows:
     episode: np.ndarray  # (M,) str
     kind: np.ndarray  # (M,) str
     robot_size: np.ndarray | None = None  # (M, 2) [length, width] of the robot
+    social: np.ndarray | None = None  # (M, OBS, SOCIAL_DIM) pooled neighbour features of the history rows
 
     def __len__(self) -> int:
         return len(self.agent)
 
     def subset(self, mask) -> "Windows":
         rs = None if self.robot_size is None else self.robot_size[mask]
-        return Windows(self.agent[mask], self.robot[mask], self.episode[mask], self.kind[mask], rs)
+        so = None if self.social is None else self.social[mask]
+        return Windows(self.agent[mask], self.robot[mask], self.episode[mask], self.kind[mask], rs, so)
 
     @property
     def is_vehicle(self) -> np.ndarray:
@@ -60,9 +62,10 @@ class Windows:
         return np.isfinite(sl).all(axis=(1, 2))
 
 
-def make_windows(tracks: pd.DataFrame, min_obs: int = 8, stride: int = 1) -> Windows:
-    """Every (agent, T) with ``min_obs`` known positions up to T and all PRED future positions known."""
-    agents, robots, eps, kinds, sizes = [], [], [], [], []
+def make_windows(tracks: pd.DataFrame, min_obs: int = 8, stride: int = 1, social: bool = True) -> Windows:
+    """Every (agent, T) with ``min_obs`` known positions up to T and all PRED future positions known.
+    ``social``: also the pooled neighbour features of each history row (``features.social_features``)."""
+    agents, robots, eps, kinds, sizes, socials = [], [], [], [], [], []
     span = OBS + PRED
     rspan = span + MAX_LOOKAHEAD - 1
     for episode, ep in tracks.groupby("episode", sort=True):
@@ -74,9 +77,13 @@ def make_windows(tracks: pd.DataFrame, min_obs: int = 8, stride: int = 1) -> Win
         size = (float(rr["length"].median()), float(rr["width"].median())) if len(rr) and "length" in rr else (0.0, 0.0)
         rob_p = np.concatenate([np.full((OBS - 1, 2), np.nan), rob, np.full((PRED + MAX_LOOKAHEAD, 2), np.nan)])
         others = ep[ep["agent_id"] != ROBOT_ID]
-        for (aid, kind), g in others.groupby(["agent_id", "kind"], sort=True):
-            pos = np.full((s_max, 2), np.nan)
-            pos[g["step"].to_numpy()] = g[["x", "y"]].to_numpy()
+        groups = list(others.groupby(["agent_id", "kind"], sort=True))
+        allpos = np.full((len(groups), s_max, 2), np.nan)
+        for a, (_, g) in enumerate(groups):
+            allpos[a, g["step"].to_numpy()] = g[["x", "y"]].to_numpy()
+        soc_all = social_features(allpos) if social and len(groups) else None
+        for a, ((aid, kind), g) in enumerate(groups):
+            pos = allpos[a]
             pad = np.concatenate([np.full((OBS - 1, 2), np.nan), pos, np.full((PRED, 2), np.nan)])
             win = np.lib.stride_tricks.sliding_window_view(pad, span, axis=0)  # (s_max, 2, span)
             win = np.moveaxis(win, -1, 1)[:s_max]
@@ -91,11 +98,17 @@ def make_windows(tracks: pd.DataFrame, min_obs: int = 8, stride: int = 1) -> Win
             eps.append(np.full(len(t_idx), episode, dtype=object))
             kinds.append(np.full(len(t_idx), kind, dtype=object))
             sizes.append(np.tile(np.nan_to_num(np.array(size, np.float32)), (len(t_idx), 1)))
+            if soc_all is not None:
+                spad = np.concatenate([np.full((OBS - 1, SOCIAL_DIM), np.nan), soc_all[a]])
+                swin = np.moveaxis(np.lib.stride_tricks.sliding_window_view(spad, OBS, axis=0), -1, 1)
+                socials.append(swin[t_idx].astype(np.float32))
     if not agents:
         return Windows(np.zeros((0, span, 2), np.float32), np.zeros((0, rspan, 2), np.float32),
-                       np.zeros(0, object), np.zeros(0, object), np.zeros((0, 2), np.float32))
+                       np.zeros(0, object), np.zeros(0, object), np.zeros((0, 2), np.float32),
+                       np.zeros((0, OBS, SOCIAL_DIM), np.float32) if social else None)
     return Windows(np.concatenate(agents), np.concatenate(robots), np.concatenate(eps).astype(str),
-                   np.concatenate(kinds).astype(str), np.concatenate(sizes))
+                   np.concatenate(kinds).astype(str), np.concatenate(sizes),
+                   np.concatenate(socials) if social else None)
 
 
 # ----------------------------------------------------------------------------- splits
@@ -159,15 +172,17 @@ class Batch:
 def make_batch(agent: np.ndarray, robot: np.ndarray, obs_len: int, lookahead: int | None,
                angles: np.ndarray | None = None, is_vehicle: np.ndarray | None = None,
                robot_vel: bool = False, robot_prox: bool = False, mirror: np.ndarray | None = None,
-               agent_frame: bool = False) -> Batch:
+               agent_frame: bool = False, social: np.ndarray | None = None) -> Batch:
     """Slice windows to ``obs_len`` observed positions and build model inputs (optionally rotated by
     ``angles`` and, where ``mirror`` (B,) is True, reflected in the x axis first).
     ``is_vehicle`` (B,) adds the agent-kind input (models with ``use_kind``); ``robot_vel`` /
     ``robot_prox`` the robot's step displacement / close-range columns (see ``features.robot_columns``);
     ``agent_frame`` expresses everything in the agent's heading frame at T (``features.heading_frame``;
-    ``Batch.frame`` rotates predictions back)."""
+    ``Batch.frame`` rotates predictions back); ``social`` (B, OBS, SOCIAL_DIM) neighbour features of the
+    history rows (``social`` models; vectors, rotated with the sample)."""
     a = torch.from_numpy(np.ascontiguousarray(agent))
     r = torch.from_numpy(np.ascontiguousarray(robot))
+    so = None if social is None else torch.from_numpy(np.ascontiguousarray(social[:, OBS - obs_len : OBS]))
     if angles is not None or mirror is not None:
         ang = np.zeros(len(a)) if angles is None else np.asarray(angles, np.float64)
         c, s = torch.from_numpy(np.cos(ang)).float(), torch.from_numpy(np.sin(ang)).float()
@@ -177,10 +192,14 @@ def make_batch(agent: np.ndarray, robot: np.ndarray, obs_len: int, lookahead: in
             rot = rot * torch.stack([torch.ones_like(flip), flip], -1).unsqueeze(1)  # rot @ diag(1, flip)
         a = torch.einsum("bij,btj->bti", rot, a)
         r = torch.einsum("bij,btj->bti", rot, r)
+        if so is not None:
+            so = torch.cat([torch.einsum("bij,btj->bti", rot, so[..., k : k + 2]) for k in (0, 2)], -1)
     frame = None
     if agent_frame:
         frame = heading_frame(a[:, OBS - 1] - a[:, OBS - 2])
         a, r = to_frame(a, frame), to_frame(r, frame)
+        if so is not None:
+            so = torch.cat([to_frame(so[..., k : k + 2], frame) for k in (0, 2)], -1)
     x_hist = a[:, OBS - obs_len : OBS]
     r_enc = rf = rv_enc = rv = None
     if lookahead is not None:
@@ -189,7 +208,7 @@ def make_batch(agent: np.ndarray, robot: np.ndarray, obs_len: int, lookahead: in
             rv_enc = r[:, OBS - obs_len + 1 : OBS + 1] - r[:, OBS - obs_len : OBS]
             rv = torch.nan_to_num(r[:, OBS : OBS + PRED] - r[:, OBS - 1 : OBS + PRED - 1])
     kind = None if is_vehicle is None else torch.from_numpy(np.asarray(is_vehicle, np.float32).reshape(-1, 1))
-    feats, valid, first, p0 = encoder_features(x_hist, r_enc, kind, rv_enc, robot_prox)
+    feats, valid, first, p0 = encoder_features(x_hist, r_enc, kind, rv_enc, robot_prox, so)
     if lookahead is not None:
         rf = r[:, OBS - 1 + lookahead : OBS - 1 + lookahead + PRED] - p0.unsqueeze(1)
     target = a[:, OBS:] - p0.unsqueeze(1)
@@ -200,16 +219,22 @@ def window_batch(win: Windows, idx, obs_len: int, config, angles: np.ndarray | N
                  mirror: np.ndarray | None = None) -> Batch:
     """make_batch for the windows ``idx`` with the inputs a model of ``config`` needs."""
     veh = win.is_vehicle[idx] if config.use_kind else None
+    soc = None
+    if config.social:
+        if win.social is None:
+            raise ValueError("this model needs the neighbour features: make the windows with social=True")
+        soc = win.social[idx]
     return make_batch(win.agent[idx], win.robot[idx], obs_len, config.lookahead, angles, veh,
-                      config.robot_vel, config.robot_prox, mirror, config.agent_frame)
+                      config.robot_vel, config.robot_prox, mirror, config.agent_frame, soc)
 
 
 def normalisation(win: Windows, lookahead: int | None, use_kind: bool = False, robot_vel: bool = False,
-                  robot_prox: bool = False, agent_frame: bool = False) -> tuple[np.ndarray, np.ndarray, float]:
+                  robot_prox: bool = False, agent_frame: bool = False,
+                  social: bool = False) -> tuple[np.ndarray, np.ndarray, float]:
     """(in_mean, in_std, target_std) over training windows at the longest encoder length.
     The agent-kind flag (last column with ``use_kind``) is left as is: mean 0, std 1."""
     b = make_batch(win.agent, win.robot, OBS, lookahead, robot_vel=robot_vel, robot_prox=robot_prox,
-                   agent_frame=agent_frame)
+                   agent_frame=agent_frame, social=win.social if social else None)
     f = b.enc_feats[b.enc_valid]
     mean, std = f.mean(0).numpy(), f.std(0).numpy()
     if use_kind:

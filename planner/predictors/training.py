@@ -79,7 +79,7 @@ def train(config: ModelConfig, train_win: Windows, val_win: Windows, tc: TrainCo
         with torch.no_grad():
             model.embed[0].weight[:, 2 : 2 + config.robot_dim] = 0.0
     model.set_normalisation(*normalisation(train_win, config.lookahead, config.use_kind, config.robot_vel,
-                                           config.robot_prox, config.agent_frame))
+                                           config.robot_prox, config.agent_frame, config.social))
     weights = None
     if tc.close_weight:
         from planner.predictors.evaluate import robot_distance

@@ -45,6 +45,8 @@ def register(subparsers) -> None:
     p.add_argument("--robot-prox", action="store_true", help="robot input also holds a close-range vector towards the robot")
     p.add_argument("--agent-frame", action="store_true",
                    help="inputs and outputs in each agent's heading frame (rotation-invariant by construction)")
+    p.add_argument("--social", action="store_true",
+                   help="the encoder also sees pooled features of the agents around each agent")
     p.add_argument("--robot-zero-init", action="store_true",
                    help="robot input weights start at zero (training starts from a no-robot model)")
     p.add_argument("--mirror", action="store_true", help="also reflect half the training samples (augmentation)")
@@ -70,7 +72,7 @@ def run(args) -> int:
             rotate=not args.no_rotate, use_kind=not args.no_kind, residual_cv=not args.no_residual, dut_dir=args.dut_dir, threads=args.threads, progress=not args.quiet,
             citr_dir=args.citr_dir, robot_vel=args.robot_vel, robot_prox=args.robot_prox, mirror=args.mirror,
             close_weight=args.close_weight, robot_zero_init=args.robot_zero_init,
-            agent_frame=args.agent_frame,
+            agent_frame=args.agent_frame, social=args.social,
             command=" ".join(["sumo-crowd", "train", *sys.argv[2:]]) if sys.argv[1:2] == ["train"] else None,
         )
     except ValueError as exc:

@@ -5,22 +5,29 @@ import numpy as np
 import pytest
 import torch
 
-from planner.predictors.features import PROX_SCALE_M, from_frame, robot_columns, robot_dim, rotate_gaussian
+from planner.predictors.features import (
+    PROX_SCALE_M,
+    from_frame,
+    robot_columns,
+    robot_dim,
+    rotate_gaussian,
+    social_features,
+)
 from planner.predictors.response_rnn import ModelConfig, ResponseRNN
 from planner.predictors.rnn_predictor import RNNPredictor
 from planner.predictors.sequences import OBS, PRED, make_batch
 from planner.types import Observation
 
 
-def _model(lookahead=1, vel=True, prox=True, kind=True, residual=True, seed=0, frame=False):
+def _model(lookahead=1, vel=True, prox=True, kind=True, residual=True, seed=0, frame=False, social=False):
     torch.manual_seed(seed)
     cfg = ModelConfig(lookahead=lookahead, hidden=16, embed=16, use_kind=kind, residual_cv=residual,
-                      robot_vel=vel, robot_prox=prox, agent_frame=frame)
+                      robot_vel=vel, robot_prox=prox, agent_frame=frame, social=social)
     m = ResponseRNN(cfg)
     d = cfg.in_dim
-    mean = np.array([0.1, -0.05, 2.0, 1.0, 0.3, -0.2, 0.05, 0.1, 0.0])
-    std = np.array([0.2, 0.3, 5.0, 4.0, 0.4, 0.5, 0.3, 0.2, 1.0])
-    idx = list(range(d - int(kind))) + ([8] if kind else [])
+    mean = np.array([0.1, -0.05, 2.0, 1.0, 0.3, -0.2, 0.05, 0.1, 0.2, -0.1, 0.02, 0.01, 0.0])
+    std = np.array([0.2, 0.3, 5.0, 4.0, 0.4, 0.5, 0.3, 0.2, 0.6, 0.7, 0.1, 0.2, 1.0])
+    idx = list(range(d - int(kind))) + ([12] if kind else [])
     m.set_normalisation(mean[idx], std[idx], 0.7)
     with torch.no_grad():
         for p in m.parameters():  # larger weights, so every input column visibly matters
@@ -37,17 +44,19 @@ def _scene(seed=0, n=4):
     return hist, robot
 
 
-@pytest.mark.parametrize("vel,prox,frame,residual", [(True, True, False, True), (True, False, False, True),
-                                                     (False, True, False, True), (True, True, True, True),
-                                                     (False, False, True, True), (True, False, True, False)])
-def test_fused_step_matches_training_forward(vel, prox, frame, residual):
-    model = _model(vel=vel, prox=prox, frame=frame, residual=residual)
+@pytest.mark.parametrize("vel,prox,frame,residual,social", [
+    (True, True, False, True, False), (True, False, False, True, False), (False, True, False, True, False),
+    (True, True, True, True, False), (False, False, True, True, False), (True, False, True, False, False),
+    (False, False, False, True, True), (True, True, True, True, True)])
+def test_fused_step_matches_training_forward(vel, prox, frame, residual, social):
+    model = _model(vel=vel, prox=prox, frame=frame, residual=residual, social=social)
     hist, robot = _scene()
     n = len(hist)
     agent = np.concatenate([hist, np.zeros((n, PRED, 2))], 1).astype(np.float32)
     rob = np.broadcast_to(robot, (n,) + robot.shape).astype(np.float32)
     kind = np.array([0, 1, 0, 0], np.float32)
-    b = make_batch(agent, rob, OBS, 1, is_vehicle=kind, robot_vel=vel, robot_prox=prox, agent_frame=frame)
+    soc = social_features(hist).astype(np.float32) if social else None
+    b = make_batch(agent, rob, OBS, 1, is_vehicle=kind, robot_vel=vel, robot_prox=prox, agent_frame=frame, social=soc)
     with torch.no_grad():
         raw = model(*b.model_inputs())
     mu = raw[..., :2] * model.target_std + b.p0.unsqueeze(1)
@@ -142,3 +151,23 @@ def test_rotate_gaussian_matches_the_covariance_rotation():
         w = rot @ c @ rot.T
         assert torch.allclose(s2[i], torch.sqrt(torch.diagonal(w)), atol=1e-6)
         assert abs(float(r2[i]) - float(w[0, 1] / (s2[i, 0] * s2[i, 1]))) < 1e-5
+
+
+def test_social_features_pool_neighbours_and_reach_the_encoder():
+    pos = np.full((3, 5, 2), np.nan)
+    pos[0, :, 0], pos[0, :, 1] = np.arange(5) * 0.2, 0.0  # walker along x
+    pos[1, :, :] = [0.0, 1.0]  # a neighbour standing 1 m to its left, first seen at t = 1
+    pos[1, 0] = np.nan
+    pos[2, 2:] = [50.0, 0.0]  # far away: no weight
+    soc = social_features(pos)
+    assert np.isnan(soc[1, 0]).all() and np.isfinite(soc[0]).all()
+    assert np.allclose(soc[0, 0], 0.0)  # nobody else seen at t = 0
+    assert np.allclose(soc[0, 1, :2], np.array([-0.2, 1.0]) / np.sqrt((0.04 + 1) + 0.25) * np.exp(-np.hypot(0.2, 1) / PROX_SCALE_M))
+    assert np.allclose(soc[0, 2, 2:], (np.array([0.0, 0.0]) - [0.2, 0.0]) * np.exp(-np.hypot(0.4, 1) / PROX_SCALE_M))
+    hist, robot = _scene()
+    model = _model(social=True)
+    pred = RNNPredictor(model)
+    moved = hist.copy()
+    moved[2] += 0.8  # the neighbours change, agent 0's own history does not
+    roots = [pred.encode(h, robot[:OBS], np.zeros(len(h))) for h in (hist, moved)]
+    assert not torch.allclose(roots[0].h[:, 0], roots[1].h[:, 0])
