@@ -1,12 +1,14 @@
-"""What the richer robot inputs (robot step displacement + close-range vector, issue 10) cost the
-planner's batched decoder step: the same step for K nodes x N agents with the shipped input layout
-(relative robot position) and with ``robot_vel`` + ``robot_prox``, interleaved in one run.
+"""What the issue-10 model options cost the planner's batched decoder step: the same step for K nodes
+x N agents with the shipped input layout (relative robot position; ``base``), with ``robot_vel`` +
+``robot_prox`` (``vp``) and with those in the agent heading frame (``frame_vp``: inputs rotated into each
+agent's frame, means and covariances rotated back), interleaved in one run. (The ``social`` option is
+encoder-only and adds nothing to the step.)
 
-    python benchmarks/robot_inputs_step.py [--repeats 300] [--threads 1]
+    PYTHONPATH=. python benchmarks/robot_inputs_step.py [--repeats 300] [--threads 1]
 
-Prints a table and a final line ``RESULT {"rows": [{"K", "N", "base_ms", "rich_ms", "ratio"}, ...]}``
-(medians over interleaved repeats; ratio = rich / base, within one run). Random weights: the step's
-cost does not depend on their values.
+Prints a table and a final line ``RESULT {"rows": [{"K", "N", "base_ms", "vp_ms", "frame_vp_ms",
+"vp_ratio", "frame_vp_ratio"}, ...]}`` (medians over interleaved repeats; ratios against ``base``
+within one run). Random weights: the step's cost does not depend on their values.
 """
 
 from __future__ import annotations
@@ -23,9 +25,13 @@ from planner.predictors.response_rnn import ModelConfig, ResponseRNN
 from planner.predictors.rnn_predictor import RNNPredictor
 
 
-def _predictor(rich: bool) -> RNNPredictor:
+VARIANTS = {"base": {}, "vp": {"robot_vel": True, "robot_prox": True},
+            "frame_vp": {"robot_vel": True, "robot_prox": True, "agent_frame": True}}
+
+
+def _predictor(options: dict) -> RNNPredictor:
     torch.manual_seed(0)
-    cfg = ModelConfig(lookahead=1, use_kind=True, residual_cv=True, robot_vel=rich, robot_prox=rich)
+    cfg = ModelConfig(lookahead=1, use_kind=True, residual_cv=True, **options)
     return RNNPredictor(ResponseRNN(cfg))
 
 
@@ -45,7 +51,7 @@ def main() -> None:
     ap.add_argument("--threads", type=int, default=1)
     args = ap.parse_args()
     torch.set_num_threads(args.threads)
-    preds = {"base": _predictor(False), "rich": _predictor(True)}
+    preds = {name: _predictor(opt) for name, opt in VARIANTS.items()}
     rng = np.random.default_rng(0)
     rows = []
     for k in (10, 40, 160):
@@ -62,9 +68,12 @@ def main() -> None:
                     t0 = time.perf_counter()
                     p.step(st[name][0], now, nxt)
                     times[name].append(time.perf_counter() - t0)
-            b, r = (statistics.median(times[x]) * 1e3 for x in ("base", "rich"))
-            rows.append({"K": k, "N": n, "base_ms": round(b, 4), "rich_ms": round(r, 4), "ratio": round(r / b, 3)})
-            print(f"K={k:4d} N={n:3d}  base {b:8.4f} ms  vel+prox {r:8.4f} ms  ratio {r / b:5.2f}")
+            ms = {x: statistics.median(times[x]) * 1e3 for x in preds}
+            row = {"K": k, "N": n, **{f"{x}_ms": round(v, 4) for x, v in ms.items()}}
+            row.update({f"{x}_ratio": round(ms[x] / ms["base"], 3) for x in preds if x != "base"})
+            rows.append(row)
+            print(f"K={k:4d} N={n:3d}  " + "  ".join(f"{x} {v:7.4f} ms" for x, v in ms.items())
+                  + "  ratios " + " ".join(f"{row[f'{x}_ratio']:.2f}" for x in preds if x != "base"))
     print("RESULT " + json.dumps({"rows": rows}))
 
 

@@ -19,7 +19,6 @@ from planner.predictors.features import (
     robot_columns,
     robot_positions_with_lookahead,
     robot_step_displacements,
-    rotate_gaussian,
     social_features,
     to_frame,
 )
@@ -121,12 +120,33 @@ class RNNStatePool:
             self.base.index_copy_(0, idx, states.base)
 
 
-def _frame_kn(x: torch.Tensor, frame: torch.Tensor, inverse: bool = False) -> torch.Tensor:
-    """(K, N, 2) vectors rotated by each agent's frame (N, 2): frame -> world, or world -> frame."""
-    c, s = frame[:, 0].view(1, -1), frame[:, 1].view(1, -1)
-    if inverse:
-        s = -s
-    return torch.stack([c * x[..., 0] - s * x[..., 1], s * x[..., 0] + c * x[..., 1]], dim=-1)
+class _FrameOps:
+    """Per-agent rotations of one root's heading frames (N, 2), precomputed once per root: vectors as
+    one broadcast multiply + sum, covariances with the double-angle form (few kernels on the hot path)."""
+
+    def __init__(self, frame: torch.Tensor):
+        self.frame = frame
+        c, s = frame[:, 0], frame[:, 1]
+        self.to_world = torch.stack([torch.stack([c, -s], -1), torch.stack([s, c], -1)], -2)  # (N, 2, 2)
+        self.to_local = self.to_world.transpose(1, 2).contiguous()
+        self.c2, self.s2 = (c * c - s * s), 2 * c * s  # (N,)
+
+    @staticmethod
+    def rotate(x: torch.Tensor, mat: torch.Tensor) -> torch.Tensor:
+        """(K, N, 2) vectors times the per-agent (N, 2, 2) matrices."""
+        return (x.unsqueeze(-2) * mat).sum(-1)
+
+    def gaussian_to_world(self, sigma: torch.Tensor, rho: torch.Tensor, k: int):
+        """sigma (K*N, 2), rho (K*N,) in the agents' frames -> world (same shapes)."""
+        n = self.frame.shape[0]
+        var = sigma.square().view(k, n, 2)
+        cxy = (rho * sigma[:, 0] * sigma[:, 1]).view(k, n)
+        half, dif = 0.5 * (var[..., 0] + var[..., 1]), 0.5 * (var[..., 0] - var[..., 1])
+        u = dif * self.c2 - cxy * self.s2
+        sig = torch.stack([half + u, half - u], -1).clamp_min_(1e-12).sqrt_()
+        xy = dif * self.s2 + cxy * self.c2
+        rho_w = (xy / (sig[..., 0] * sig[..., 1])).clamp_(-0.999999, 0.999999)
+        return sig.view(k * n, 2), rho_w.view(k * n)
 
 
 class RNNPredictor:
@@ -145,6 +165,7 @@ class RNNPredictor:
         self.name = name or ("rnn" if self.lookahead is None else f"rnn-dt{self.lookahead}")
         self.meta = meta or {}
         self._zeros: dict[int, torch.Tensor] = {}
+        self._frames: _FrameOps | None = None
         self._fuse()
 
     def _fuse(self) -> None:
@@ -174,6 +195,12 @@ class RNNPredictor:
             hb[2:4] += math.log(scale)
             self._w_out_t, self._b_out = hw.t().contiguous(), hb
             self._ls_lo, self._ls_hi = LOG_SIGMA_MIN + math.log(scale), LOG_SIGMA_MAX + math.log(scale)
+
+    def _frame_ops(self, frame: torch.Tensor) -> _FrameOps:
+        """Rotations of this root's agent frames (``agent_frame`` models), cached per root."""
+        if self._frames is None or self._frames.frame is not frame:
+            self._frames = _FrameOps(frame)
+        return self._frames
 
     # ----------------------------------------------------------------- root
     def encode(self, agent_history: np.ndarray, robot_history: np.ndarray | None, is_vehicle=None) -> RNNStates:
@@ -262,8 +289,9 @@ class RNNPredictor:
                         v = np.asarray(robot_next, dtype=np.float32) - np.asarray(robot_now, dtype=np.float32)
                         vel = torch.from_numpy(np.ascontiguousarray(v)).view(k, 1, 2).expand(k, n, 2)
                     if states.frame is not None:
-                        rel = _frame_kn(rel, states.frame, inverse=True)
-                        vel = None if vel is None else _frame_kn(vel, states.frame, inverse=True)
+                        fo = self._frame_ops(states.frame)
+                        rel = fo.rotate(rel, fo.to_local)
+                        vel = None if vel is None else fo.rotate(vel, fo.to_local)
                     rel = robot_columns(rel, vel, self.config.robot_prox)
                 x = torch.cat([states.agent_in, rel.reshape(k * n, -1)], dim=1)
             else:
@@ -277,7 +305,7 @@ class RNNPredictor:
             base = None
             off = g[:, :2].view(k, n, 2)
             if states.frame is not None:
-                off = _frame_kn(off, states.frame)
+                off = self._frame_ops(states.frame).rotate(off, self._frame_ops(states.frame).to_world)
             if states.base is None:
                 mu = off + states.p0
             else:
@@ -286,7 +314,7 @@ class RNNPredictor:
             sigma = g[:, 2:4].clamp(self._ls_lo, self._ls_hi).exp_()
             rho = torch.tanh(g[:, 4]).mul_(RHO_MAX)
             if states.frame is not None:
-                sigma, rho = rotate_gaussian(sigma, rho, states.frame.repeat(k, 1))
+                sigma, rho = self._frame_ops(states.frame).gaussian_to_world(sigma, rho, k)
             zeros = self._zeros.get(k * n)
             if zeros is None:
                 zeros = self._zeros[k * n] = torch.zeros(k * n, 2)
