@@ -1,12 +1,15 @@
 """The shipped default predictors (``planner/predictors/models/``, see the README there).
 
-Two sets are shipped, told apart by the data they were trained on (``data=``):
+The sets shipped, told apart by the data they were trained on (``data=``):
 
-* ``"dut"``: ``response_rnn_{none,dt0..dt5}``, trained on the real VCI DUT tracks only. These are the
-  models of the DUT validation (the paper's Experiment 1); ``sumo-crowd evaluate-predictor`` with no
-  ``--checkpoint`` evaluates this set (``available()`` / ``default_path()`` default to it).
-* ``"mixed"``: ``response_rnn_mixed_{none,dt1}``, trained on VCI DUT plus SUMO episodes from
-  ``sumo-crowd collect`` (the data the planner runs on).
+* ``"vci"``: ``response_rnn_vci_{none,dt0..dt5}``, trained on the real VCI DUT and CITR tracks, with the
+  issue-10 inputs (agent heading frame, robot velocity and close-range vector, mirror augmentation).
+  The models of the validation (the paper's Experiment 1 on both datasets); ``sumo-crowd
+  evaluate-predictor`` with no ``--checkpoint`` evaluates this set (``EVALUATION_DATA``).
+* ``"vci_sumo"``: ``response_rnn_vci_sumo_{none,dt1}``, the same recipe on DUT + CITR + SUMO episodes
+  from ``sumo-crowd collect`` (the data the planner runs on).
+* ``"dut"`` / ``"mixed"``: the earlier sets (issue 3): ``response_rnn_{none,dt0..dt5}`` on DUT only and
+  ``response_rnn_mixed_{none,dt1}`` on DUT + SUMO, relative robot position only; kept for comparison.
 
 ``load_default(lookahead)`` with no ``data`` gives the planner's model: the set named by
 ``PLANNER_DATA`` (chosen by measured MCTS success / collision rates in SUMO, see ``docs/predictor.md``)
@@ -22,8 +25,13 @@ from planner.predictors.rnn_predictor import RNNPredictor
 
 MODELS_DIR = Path(__file__).resolve().parent / "models"
 LOOKAHEADS = (None, 0, 1, 2, 3, 4, 5)
-DATASETS = ("dut", "mixed")
-_PREFIX = {"dut": "response_rnn", "mixed": "response_rnn_mixed"}
+DATASETS = ("dut", "mixed", "vci", "vci_sumo")
+_PREFIX = {"dut": "response_rnn", "mixed": "response_rnn_mixed", "vci": "response_rnn_vci",
+           "vci_sumo": "response_rnn_vci_sumo"}
+EVALUATION_DATA = "vci"
+"""The set ``evaluate-predictor`` scores when given no checkpoint (it ships every lookahead)."""
+FALLBACK_DATA = "vci"
+"""Where ``load_default`` looks when the planner's set does not ship a lookahead (every lookahead)."""
 
 PLANNER_DATA = "mixed"
 """The training-data set of the planner-facing default (``load_default(1)``, used by ``mcts-rnn``).
@@ -39,13 +47,13 @@ def _check(lookahead, data: str) -> None:
         raise ValueError(f"lookahead must be None or 0..5, got {lookahead!r}")
 
 
-def default_name(lookahead: int | None, data: str = "dut") -> str:
+def default_name(lookahead: int | None, data: str = EVALUATION_DATA) -> str:
     _check(lookahead, data)
     suffix = "none" if lookahead is None else f"dt{int(lookahead)}"
     return f"{_PREFIX[data]}_{suffix}"
 
 
-def default_path(lookahead: int | None = 1, data: str = "dut") -> Path:
+def default_path(lookahead: int | None = 1, data: str = EVALUATION_DATA) -> Path:
     return MODELS_DIR / default_name(lookahead, data)
 
 
@@ -53,7 +61,7 @@ def _shipped(lookahead, data: str) -> bool:
     return all(p.is_file() for p in paths(default_path(lookahead, data)))
 
 
-def available(data: str = "dut") -> list[int | None]:
+def available(data: str = EVALUATION_DATA) -> list[int | None]:
     """Lookaheads for which a shipped checkpoint pair of this data set exists."""
     _check(None, data)
     return [la for la in LOOKAHEADS if _shipped(la, data)]
@@ -62,14 +70,13 @@ def available(data: str = "dut") -> list[int | None]:
 def planner_data(lookahead: int | None = 1) -> str:
     """The data set ``load_default(lookahead)`` picks when ``data`` is not given."""
     _check(lookahead, PLANNER_DATA)
-    return PLANNER_DATA if _shipped(lookahead, PLANNER_DATA) else "dut"
+    return PLANNER_DATA if _shipped(lookahead, PLANNER_DATA) else FALLBACK_DATA
 
 
 def load_default(lookahead: int | None = 1, data: str | None = None) -> RNNPredictor:
     """The shipped response RNN for this lookahead (None = no robot input) as a Predictor.
 
-    ``data``: ``"dut"`` (DUT-only set), ``"mixed"`` (DUT + SUMO) or None (the planner's choice,
-    :func:`planner_data`)."""
+    ``data``: one of ``DATASETS`` or None (the planner's choice, :func:`planner_data`)."""
     if data is None:
         data = planner_data(lookahead)
     path = default_path(lookahead, data)

@@ -19,10 +19,10 @@ def register(subparsers) -> None:
     p = subparsers.add_parser("evaluate-predictor", help="ADE/FDE of predictor checkpoints vs constant velocity",
                               description=__doc__)
     p.add_argument("--checkpoint", nargs="+", default=None, metavar="CKPT",
-                   help="checkpoint(s) (CKPT.pt + CKPT.json), one per lookahead; default: the shipped models")
-    p.add_argument("--data", nargs="+", default=["dut"], metavar="SPEC",
+                   help="checkpoint(s) (CKPT.pt + CKPT.json), one per lookahead; default: the shipped DUT + CITR set")
+    p.add_argument("--data", nargs="+", default=["dut", "citr"], metavar="SPEC",
                    help="any mix of 'dut', 'citr', dut=DIR, citr=DIR (@FPS to give the frame rate) and Parquet "
-                        "track files/folders (default: dut)")
+                        "track files/folders (default: dut citr)")
     p.add_argument("--out", required=True, metavar="DIR",
                    help="writes metrics.csv, diffs.csv, metrics.md and fig_ade_fde_<dataset>.png")
     p.add_argument("--all", action="store_true",
@@ -57,9 +57,9 @@ def _scopes(win, metas, use_all: bool):
         test = sorted(unseen[0])
         if not test:
             raise UserError(f"the checkpoints were trained on every {ds} clip of --data: nothing held out (use --all)")
-        never = len(test) == len(mine)
-        out.append((ds, f"{'all ' if never else ''}{len(test)} of {len(mine)} clips "
-                        f"{'(a dataset the models never saw)' if never else 'held out from training'}", test))
+        trained_on_ds = any(source_of(c) == ds for s in seen for c in s)
+        what = "held out from training" if trained_on_ds else "(a dataset the models never saw)"
+        out.append((ds, f"{'' if trained_on_ds else 'all '}{len(test)} of {len(mine)} clips {what}", test))
     return out
 
 
@@ -75,7 +75,7 @@ def run(args) -> int:
     torch.set_num_threads(max(1, args.threads))
     paths = args.checkpoint
     if not paths:
-        paths = [defaults.default_path(la) for la in defaults.available()]
+        paths = [defaults.default_path(la) for la in defaults.available(defaults.EVALUATION_DATA)]
         if not paths:
             raise UserError(f"no shipped checkpoints in {defaults.MODELS_DIR}; pass --checkpoint")
     models, metas = {}, []
