@@ -27,15 +27,11 @@ CART_SIZE = (2.4, 1.2)  # the EZ-GO golf cart, length x width in metres
 
 def default_dir() -> Path:
     """``$SUMO_CROWD_CITR_DIR`` if set, else ``../shared/data/vci-citr`` next to the repository."""
-    env = os.environ.get(ENV_VAR)
-    if env:
-        return Path(env)
-    repo = Path(__file__).resolve().parents[2]
-    return repo.parent / "shared" / "data" / "vci-citr"
+    return vci.data_dir(ENV_VAR, "vci-citr")
 
 
 def resolve_dir(data_dir: str | os.PathLike | None = None) -> Path:
-    return Path(data_dir) if data_dir else default_dir()
+    return vci.data_dir(ENV_VAR, "vci-citr", data_dir)
 
 
 def list_clips(data_dir: str | os.PathLike | None = None) -> dict[str, tuple[Path, Path | None]]:
@@ -67,19 +63,8 @@ def load_citr(data_dir: str | os.PathLike | None = None, clips: list[str] | None
               fps: float | None = None, rates: dict | None = None) -> pd.DataFrame:
     """All (or the named) clips of a VCI CITR folder as one long-format track table. ``fps`` None: each
     clip's rate is detected; ``rates`` (a dict) receives clip -> frame rate used."""
-    available = list_clips(data_dir)
-    names = list(available) if clips is None else list(clips)
-    unknown = [c for c in names if c not in available]
-    if unknown:
-        raise ValueError(f"{DATASET} folder {resolve_dir(data_dir)} has no clips {unknown}")
-    frames = []
-    for c in names:
-        df, used = vci.load_clip(PREFIX, c, *available[c], dt, fps, DATASET, pedestrian_only=True,
-                                 car_size=CART_SIZE)
-        frames.append(df)
-        if rates is not None:
-            rates[c] = used
-    df = pd.concat(frames, ignore_index=True)
+    df = vci.load_clips(list_clips(data_dir), clips, resolve_dir(data_dir), PREFIX, DATASET, dt, fps, rates,
+                        pedestrian_only=True, car_size=CART_SIZE)
     if df.empty:
         raise ValueError(f"{DATASET} folder {resolve_dir(data_dir)}: no clip has a pedestrian track")
     return df

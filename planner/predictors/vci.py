@@ -19,6 +19,7 @@ episodes by clip (see ``sequences.clip_of``).
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import numpy as np
@@ -166,3 +167,30 @@ def load_clip(prefix: str, name: str, ped_csv: Path, veh_csv: Path | None, dt: f
     if not out:
         return pd.DataFrame({c: [] for c in TRACK_COLUMNS}), fps
     return pd.concat(out, ignore_index=True)[list(TRACK_COLUMNS)], fps
+
+
+def data_dir(env_var: str, folder: str, data_dir: str | os.PathLike | None = None) -> Path:
+    """``data_dir`` if given, else ``$<env_var>`` if set, else ``../shared/data/<folder>`` next to the repository."""
+    if data_dir:
+        return Path(data_dir)
+    env = os.environ.get(env_var)
+    if env:
+        return Path(env)
+    return Path(__file__).resolve().parents[3] / "shared" / "data" / folder
+
+
+def load_clips(available: dict, names: list[str] | None, where: Path, prefix: str, dataset: str, dt: float,
+               fps: float | None, rates: dict | None, **clip_options) -> pd.DataFrame:
+    """The named clips (default: all) of ``available`` (name -> (ped csv, veh csv | None)) as one table;
+    ``rates`` (a dict) receives clip -> frame rate used."""
+    names = list(available) if names is None else list(names)
+    unknown = [c for c in names if c not in available]
+    if unknown:
+        raise ValueError(f"{dataset} folder {where} has no clips {unknown}")
+    frames = []
+    for c in names:
+        df, used = load_clip(prefix, c, *available[c], dt, fps, dataset, **clip_options)
+        frames.append(df)
+        if rates is not None:
+            rates[c] = used
+    return pd.concat(frames, ignore_index=True)

@@ -1,4 +1,4 @@
-"""The shipped default predictors: the two training-data sets, their sidecars, and the planner's choice."""
+"""The shipped default predictors: the training-data sets, their sidecars, and the planner's choice."""
 
 import pytest
 
@@ -17,22 +17,30 @@ def test_both_sets_load_and_say_what_they_were_trained_on(data, lookahead):
     assert p.lookahead == lookahead
     meta = p.meta
     assert meta["data"]["hash"] and meta["data"]["windows"] > 0
+    want = {"dut": ["dut"], "mixed": ["dut", "parquet"], "vci": ["citr", "dut"], "vci_sumo": ["citr", "dut", "parquet"]}
+    assert _sources(meta) == want[data]
     if data == "dut":
-        assert _sources(meta) == ["dut"]
         assert meta["data"]["clips"] == 21
-    else:  # VCI DUT plus SUMO episodes from `sumo-crowd collect` (Parquet)
-        assert _sources(meta) == ["dut", "parquet"]
+    if "parquet" in want[data]:  # SUMO episodes from `sumo-crowd collect`
         sumo = [s for s in meta["data"]["sources"] if s["source"] == "parquet"]
         assert sum(s["episodes"] for s in sumo) >= 100
         assert meta["data"]["clips"] > 21
-        assert "sumo-crowd train --data dut " in meta["training"]["command"]
+        assert "sumo-crowd train" in meta["training"]["command"] and " --data dut " in meta["training"]["command"]
+    if data.startswith("vci"):  # the issue-10 recipe, frame rates detected per dataset
+        arch = meta["architecture"]
+        assert arch["agent_frame"] and (lookahead is None or (arch["robot_vel"] and arch["robot_prox"]))
+        fps = {s["source"]: s["fps"] for s in meta["data"]["sources"] if s["source"] in ("dut", "citr")}
+        assert fps == {"dut": [23.98], "citr": [29.97]}
 
 
-def test_names_are_distinct_and_the_evaluation_set_is_dut_only():
+def test_names_are_distinct_and_the_evaluation_set_has_every_lookahead():
     assert defaults.default_name(1, "dut") == "response_rnn_dt1"
     assert defaults.default_name(None, "mixed") == "response_rnn_mixed_none"
-    assert defaults.default_path(1) == defaults.default_path(1, "dut")  # evaluate-predictor's set
+    assert defaults.default_name(1, "vci_sumo") == "response_rnn_vci_sumo_dt1"
+    assert len({defaults.default_name(1, d) for d in defaults.DATASETS}) == len(defaults.DATASETS)
+    assert defaults.default_path(1) == defaults.default_path(1, defaults.EVALUATION_DATA)  # evaluate-predictor's set
     assert set(defaults.available()) == set(defaults.LOOKAHEADS)
+    assert set(defaults.available(defaults.FALLBACK_DATA)) == set(defaults.LOOKAHEADS)
     with pytest.raises(ValueError, match="data must be one of"):
         defaults.default_name(1, "sumo")
     with pytest.raises(ValueError, match="data must be one of"):
@@ -44,20 +52,26 @@ def test_planner_default_is_planner_data_where_shipped_else_dut():
     want = checkpoint.read_meta(defaults.default_path(1, defaults.PLANNER_DATA))["weights_sha256"]
     assert p.meta["weights_sha256"] == want
     assert defaults.planner_data(1) == defaults.PLANNER_DATA
-    missing = [la for la in defaults.LOOKAHEADS if la not in defaults.available("mixed")]
-    assert missing, "expected some lookahead without a mixed model"
-    assert defaults.planner_data(missing[0]) == "dut"
+    missing = [la for la in defaults.LOOKAHEADS if la not in defaults.available(defaults.PLANNER_DATA)]
+    assert missing, "expected some lookahead without a planner-set model"
+    assert defaults.planner_data(missing[0]) == defaults.FALLBACK_DATA
     assert defaults.load_default(missing[0]).meta["weights_sha256"] == checkpoint.read_meta(
-        defaults.default_path(missing[0], "dut"))["weights_sha256"]
+        defaults.default_path(missing[0], defaults.FALLBACK_DATA))["weights_sha256"]
 
 
-def test_mixed_and_dut_models_hold_out_the_same_dut_clips():
-    """So both sets are scored on the same held-out DUT windows by `evaluate-predictor`."""
+@pytest.mark.parametrize("data", ["mixed", "vci", "vci_sumo"])
+def test_every_set_holds_out_the_same_dut_clips(data):
+    """So the sets are scored on the same held-out DUT windows by `evaluate-predictor`."""
     test_dut = set(checkpoint.read_meta(defaults.default_path(1, "dut"))["split"]["test"])
-    test_mixed = set(checkpoint.read_meta(defaults.default_path(1, "mixed"))["split"]["test"])
-    assert test_dut and test_dut <= test_mixed
-    train_mixed = set(checkpoint.read_meta(defaults.default_path(1, "mixed"))["split"]["train"])
-    assert not test_dut & train_mixed
+    meta = checkpoint.read_meta(defaults.default_path(1, data))
+    assert test_dut and {c for c in meta["split"]["test"] if c.startswith("dut-")} == test_dut
+    assert not test_dut & set(meta["split"]["train"] + meta["split"]["val"])
+
+
+def test_vci_sets_hold_out_the_same_citr_clips():
+    tests = [{c for c in checkpoint.read_meta(defaults.default_path(la, d))["split"]["test"] if c.startswith("citr-")}
+             for d in ("vci", "vci_sumo") for la in defaults.available(d)]
+    assert tests[0] and all(t == tests[0] for t in tests)
 
 
 def test_missing_mixed_checkpoint_is_a_clear_error(tmp_path, monkeypatch):
