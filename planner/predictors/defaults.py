@@ -12,8 +12,7 @@ The sets shipped, told apart by the data they were trained on (``data=``):
   ``response_rnn_mixed_{none,dt1}`` on DUT + SUMO, relative robot position only; kept for comparison.
 
 ``load_default(lookahead)`` with no ``data`` gives the planner's model: the set named by
-``PLANNER_DATA`` (chosen by measured MCTS success / collision rates in SUMO, see ``docs/predictor.md``)
-when it ships that lookahead, else the DUT set (the only one with every lookahead).
+``PLANNER_DATA`` when it ships that lookahead, else the first of ``FALLBACK_DATA`` that does.
 """
 
 from __future__ import annotations
@@ -30,14 +29,18 @@ _PREFIX = {"dut": "response_rnn", "mixed": "response_rnn_mixed", "vci": "respons
            "vci_sumo": "response_rnn_vci_sumo"}
 EVALUATION_DATA = "vci"
 """The set ``evaluate-predictor`` scores when given no checkpoint (it ships every lookahead)."""
-FALLBACK_DATA = "vci"
-"""Where ``load_default`` looks when the planner's set does not ship a lookahead (every lookahead)."""
+FALLBACK_DATA = ("vci", "dut")
+"""Where ``load_default`` looks, in order, when the planner's set does not ship a lookahead."""
 
-PLANNER_DATA = "mixed"
+PLANNER_DATA = "vci_sumo"
 """The training-data set of the planner-facing default (``load_default(1)``, used by ``mcts-rnn``).
-Measured (docs/predictor.md, 40 SUMO episodes): mcts-rnn collided 8/40 with the mixed dt1 model, 12/40
-with the DUT-only one, same successes. Re-measure if SEF1's uncertainty term changes (with sigma floored
-at the CV schedule the DUT-only model planned best)."""
+Issue 10 (docs/robot_response.md): on held-out DUT and CITR clips and unseen SUMO episodes the DUT +
+CITR + SUMO dt1 model is below or level with every earlier default on every dataset (DUT ADE -10 % vs CV,
+CITR -8 %, SUMO level with CV; issue 3's DUT + SUMO model: -7 %, -1 %, +3 %), and the DUT + CITR set,
+best on the real data, is 17 % worse than CV on SUMO. Closed-loop planning with it was not re-measured;
+its predicted sigma is smaller than the issue-3 default's, so SEF1's proximity term prices nearness
+lower unless ``CostWeights.sigma_floor`` is set (see docs/predictor.md, "Why the RNN planner
+collides")."""
 
 
 def _check(lookahead, data: str) -> None:
@@ -70,7 +73,10 @@ def available(data: str = EVALUATION_DATA) -> list[int | None]:
 def planner_data(lookahead: int | None = 1) -> str:
     """The data set ``load_default(lookahead)`` picks when ``data`` is not given."""
     _check(lookahead, PLANNER_DATA)
-    return PLANNER_DATA if _shipped(lookahead, PLANNER_DATA) else FALLBACK_DATA
+    for data in (PLANNER_DATA, *FALLBACK_DATA):
+        if _shipped(lookahead, data):
+            return data
+    return PLANNER_DATA  # nothing shipped: load_default names the planner's set in its error
 
 
 def load_default(lookahead: int | None = 1, data: str | None = None) -> RNNPredictor:

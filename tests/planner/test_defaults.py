@@ -40,7 +40,7 @@ def test_names_are_distinct_and_the_evaluation_set_has_every_lookahead():
     assert len({defaults.default_name(1, d) for d in defaults.DATASETS}) == len(defaults.DATASETS)
     assert defaults.default_path(1) == defaults.default_path(1, defaults.EVALUATION_DATA)  # evaluate-predictor's set
     assert set(defaults.available()) == set(defaults.LOOKAHEADS)
-    assert set(defaults.available(defaults.FALLBACK_DATA)) == set(defaults.LOOKAHEADS)
+    assert set(defaults.available(defaults.FALLBACK_DATA[-1])) == set(defaults.LOOKAHEADS)
     with pytest.raises(ValueError, match="data must be one of"):
         defaults.default_name(1, "sumo")
     with pytest.raises(ValueError, match="data must be one of"):
@@ -54,9 +54,11 @@ def test_planner_default_is_planner_data_where_shipped_else_dut():
     assert defaults.planner_data(1) == defaults.PLANNER_DATA
     missing = [la for la in defaults.LOOKAHEADS if la not in defaults.available(defaults.PLANNER_DATA)]
     assert missing, "expected some lookahead without a planner-set model"
-    assert defaults.planner_data(missing[0]) == defaults.FALLBACK_DATA
-    assert defaults.load_default(missing[0]).meta["weights_sha256"] == checkpoint.read_meta(
-        defaults.default_path(missing[0], defaults.FALLBACK_DATA))["weights_sha256"]
+    for la in missing:
+        first = next(d for d in defaults.FALLBACK_DATA if la in defaults.available(d))
+        assert defaults.planner_data(la) == first
+        assert defaults.load_default(la).meta["weights_sha256"] == checkpoint.read_meta(
+            defaults.default_path(la, first))["weights_sha256"]
 
 
 @pytest.mark.parametrize("data", ["mixed", "vci", "vci_sumo"])
