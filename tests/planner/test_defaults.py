@@ -39,8 +39,10 @@ def test_names_are_distinct_and_the_evaluation_set_has_every_lookahead():
     assert defaults.default_name(1, "vci_sumo") == "response_rnn_vci_sumo_dt1"
     assert len({defaults.default_name(1, d) for d in defaults.DATASETS}) == len(defaults.DATASETS)
     assert defaults.default_path(1) == defaults.default_path(1, defaults.EVALUATION_DATA)  # evaluate-predictor's set
-    assert set(defaults.available()) == set(defaults.LOOKAHEADS)
+    assert {None, 0, 1, 2, 3} <= set(defaults.available())  # the Fig. 3 set (dt4 not trained: docs/robot_response.md)
     assert set(defaults.available(defaults.FALLBACK_DATA[-1])) == set(defaults.LOOKAHEADS)
+    for la in defaults.LOOKAHEADS:  # every lookahead loads from some set
+        assert la in defaults.available(defaults.planner_data(la))
     with pytest.raises(ValueError, match="data must be one of"):
         defaults.default_name(1, "sumo")
     with pytest.raises(ValueError, match="data must be one of"):
