@@ -33,7 +33,7 @@ def test_both_sets_load_and_say_what_they_were_trained_on(data, lookahead):
         assert fps == {"dut": [23.98], "citr": [29.97]}
 
 
-def test_names_are_distinct_and_the_evaluation_set_has_every_lookahead():
+def test_names_are_distinct_and_the_evaluation_set_has_the_fig3_lookaheads():
     assert defaults.default_name(1, "dut") == "response_rnn_dt1"
     assert defaults.default_name(None, "mixed") == "response_rnn_mixed_none"
     assert defaults.default_name(1, "vci_sumo") == "response_rnn_vci_sumo_dt1"
