@@ -2,7 +2,7 @@
 
 The sets shipped, told apart by the data they were trained on (``data=``):
 
-* ``"vci"``: ``response_rnn_vci_{none,dt0..dt5}``, trained on the real VCI DUT and CITR tracks, with the
+* ``"vci"``: ``response_rnn_vci_{none,dt0,dt1,dt2,dt3,dt5}`` (no dt4), trained on the real VCI DUT and CITR tracks, with the
   issue-10 inputs (agent heading frame, robot velocity and close-range vector, mirror augmentation).
   The models of the validation (the paper's Experiment 1 on both datasets); ``sumo-crowd
   evaluate-predictor`` with no ``--checkpoint`` evaluates this set (``EVALUATION_DATA``).
@@ -28,7 +28,7 @@ DATASETS = ("dut", "mixed", "vci", "vci_sumo")
 _PREFIX = {"dut": "response_rnn", "mixed": "response_rnn_mixed", "vci": "response_rnn_vci",
            "vci_sumo": "response_rnn_vci_sumo"}
 EVALUATION_DATA = "vci"
-"""The set ``evaluate-predictor`` scores when given no checkpoint (it ships every lookahead)."""
+"""The set ``evaluate-predictor`` scores when given no checkpoint (the Fig. 3 set)."""
 FALLBACK_DATA = ("vci", "dut")
 """Where ``load_default`` looks, in order, when the planner's set does not ship a lookahead."""
 
