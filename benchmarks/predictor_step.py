@@ -9,10 +9,12 @@ this CPU.
 model (``mixed``: relative robot position only) and the issue-10 one (``vci_sumo``: robot velocity and
 close-range inputs, agent heading frames), interleaved in one run. Per cell, model and precision (keys
 ``<what>_<data>`` with ``_bf16`` appended for bfloat16): ``step_ms`` (one ``RNNPredictor.step``, chained
-on its own output as a rollout does), ``cycle_ms`` (``pool.read`` of K random nodes + step + ``pool.write``
+on its own output as a rollout does; ``step_cpu_ms``: the same step's thread CPU time, which a loaded
+machine's preemptions do not inflate), ``cycle_ms`` (``pool.read`` of K random nodes + step + ``pool.write``
 of K new nodes: what the tree pays per batch), ``gflops`` (the step's multiply-adds / step time),
 ``step_vs_raw`` (over ``raw_ms``, the bare float32 ``nn.LSTM`` decoder call, the old hot path's core), and
-for every model after the first ``step_ratio_<data>`` (its step time over the first model's).
+for every model after the first ``step_ratio_<data>`` / ``step_cpu_ratio_<data>`` (its step's wall / CPU
+time over the first model's).
 ``peak``: a 480x128x256 matrix product (one fused gate product at K=40, N=12) in float32 and bfloat16.
 Times are medians over interleaved repeats, so the ratios are within one run. bfloat16 is skipped where
 this CPU has no native bfloat16 products (say ``--precisions bfloat16`` to time it anyway). Final line:
@@ -118,8 +120,9 @@ def main() -> None:
             lstm = model.decoder
             x = torch.randn(1, k * n, cfg.embed)
             h, c = torch.randn(cfg.layers, k * n, cfg.hidden), torch.randn(cfg.layers, k * n, cfg.hidden)
-            times = {p: ([], []) for p in preds}
+            times = {p: ([], [], []) for p in preds}
             raw_t = []
+            order = list(cells)
             with torch.inference_mode():
                 for _ in range(10):
                     lstm(x, (h, c))
@@ -127,16 +130,20 @@ def main() -> None:
                         cycle()
                         box["s"] = pool.read(np.arange(1, k + 1))
                         chained()
-                for _ in range(args.repeats):
-                    for p, (chained, cycle, box, pool) in cells.items():
-                        t0 = time.perf_counter()
+                for rep in range(args.repeats):
+                    # rotate the order each repeat: a fixed order can alias with the scheduler's time
+                    # slices on a loaded machine, parking its preemptions in one cell's wall time
+                    for p in order[rep % len(order) :] + order[: rep % len(order)]:
+                        chained, cycle, box, pool = cells[p]
+                        t0, c0 = time.perf_counter(), time.thread_time()
                         chained()
-                        t1 = time.perf_counter()
+                        c1, t1 = time.thread_time(), time.perf_counter()
                         cycle()
                         t2 = time.perf_counter()
                         box["s"] = pool.read(np.arange(1, k + 1))  # fresh states: no drift over repeats
                         times[p][0].append(t1 - t0)
                         times[p][1].append(t2 - t1)
+                        times[p][2].append(c1 - c0)
                     t0 = time.perf_counter()
                     lstm(x, (h, c))
                     raw_t.append(time.perf_counter() - t0)
@@ -144,13 +151,14 @@ def main() -> None:
             row = {"K": k, "N": n, "raw_ms": round(raw, 4)}
             step = {}
             for (d, p), pred in preds.items():
-                s, cy = step[d, p] = tuple(statistics.median(t) * 1e3 for t in times[d, p])
+                s, cy, cpu = step[d, p] = tuple(statistics.median(t) * 1e3 for t in times[d, p])
                 tag = f"_{d}" + ("" if p == "float32" else "_bf16")
-                row.update({f"step_ms{tag}": round(s, 4), f"cycle_ms{tag}": round(cy, 4),
+                row.update({f"step_ms{tag}": round(s, 4), f"step_cpu_ms{tag}": round(cpu, 4), f"cycle_ms{tag}": round(cy, 4),
                             f"gflops{tag}": round(step_flops(pred.config, k * n) / s / 1e6, 1),
                             f"step_vs_raw{tag}": round(s / raw, 3)})
                 if d != sets[0]:
                     row[f"step_ratio{tag}"] = round(s / step[sets[0], p][0], 3)
+                    row[f"step_cpu_ratio{tag}"] = round(cpu / step[sets[0], p][2], 3)
             rows.append(row)
             print("  ".join(f"{key} {val}" for key, val in row.items()))
     peak = {}
