@@ -122,7 +122,7 @@ def main() -> None:
             h, c = torch.randn(cfg.layers, k * n, cfg.hidden), torch.randn(cfg.layers, k * n, cfg.hidden)
             times = {p: ([], [], []) for p in preds}
             raw_t = []
-            order = list(cells)
+            order, shuffle = list(cells), np.random.default_rng(k * 1000 + n)
             with torch.inference_mode():
                 for _ in range(10):
                     lstm(x, (h, c))
@@ -130,10 +130,12 @@ def main() -> None:
                         cycle()
                         box["s"] = pool.read(np.arange(1, k + 1))
                         chained()
-                for rep in range(args.repeats):
-                    # rotate the order each repeat: a fixed order can alias with the scheduler's time
-                    # slices on a loaded machine, parking its preemptions in one cell's wall time
-                    for p in order[rep % len(order) :] + order[: rep % len(order)]:
+                for _ in range(args.repeats):
+                    # a new order each repeat: a fixed order can alias with the scheduler's time slices
+                    # on a loaded machine (parking its preemptions in one cell's wall time), and makes
+                    # each predictor pay for the caches its predecessor left
+                    for i in shuffle.permutation(len(order)):
+                        p = order[i]
                         chained, cycle, box, pool = cells[p]
                         t0, c0 = time.perf_counter(), time.thread_time()
                         chained()

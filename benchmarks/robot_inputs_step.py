@@ -8,7 +8,7 @@ adds nothing to the step.)
     PYTHONPATH=. python benchmarks/robot_inputs_step.py [--repeats 300] [--threads 1] [--precisions float32,bfloat16]
 
 Each timed call is one ``RNNPredictor.step`` on states freshly read from a pool (as the tree steps
-them). Prints a table and a final line ``RESULT {"rows": [{"K", "N", "precision", "<variant>_ms",
+them), the variants in a new random order each repeat. Prints a table and a final line ``RESULT {"rows": [{"K", "N", "precision", "<variant>_ms",
 "<variant>_cpu_ms", "<variant>_ratio", ...}, ...]}``: medians over interleaved repeats of the wall time
 and of the thread's CPU time (``time.thread_time``: what a loaded machine's preemptions do not inflate);
 ratios (of CPU times) against ``base`` within one run. Random weights: the step's cost does not depend on
@@ -62,6 +62,7 @@ def main() -> None:
     rows = []
     for precision in precisions:
         preds = {name: _predictor(opt, precision) for name, opt in VARIANTS.items()}
+        names = list(preds)
         for k in (10, 40, 160):
             for n in (6, 12):
                 pools = {name: _pool(p, k, n, np.random.default_rng(k * 100 + n)) for name, p in preds.items()}
@@ -70,8 +71,10 @@ def main() -> None:
                 ids = np.arange(1, k + 1)
                 wall = {name: [] for name in preds}
                 cpu = {name: [] for name in preds}
+                shuffle = np.random.default_rng(k * 1000 + n)
                 for rep in range(10 + args.repeats):
-                    for name, p in preds.items():
+                    for name in [names[i] for i in shuffle.permutation(len(names))]:  # no fixed neighbours
+                        p = preds[name]
                         states = pools[name][0].read(ids)
                         t0, c0 = time.perf_counter(), time.thread_time()
                         p.step(states, now, nxt)

@@ -6,10 +6,9 @@ fused step therefore keeps each agent's rows in its own frame: the latest mean `
 position ``p0``, the constant-velocity ``base`` and the last displacement are the frame's coordinates
 ``R^T x`` of the world ones. What crosses between the frames:
 
-* the robot (world, one per node) -> every agent's frame, inside the embedding: the decoder's robot
-  product ``[r, (v)] @ Q`` takes ``Q = robot_q`` with each agent's block ``R_a W^T`` (``W``: the
-  embedding's weights of the local robot vectors), so ``r`` is never rotated on its own; where the
-  close-range vector needs the robot's local position, ``r (K, 2) @ q (2, 2N)`` gives it;
+* the robot (world, one per node) -> every agent's frame: ONE tiny product ``r (K, 2) @ q (2, 2N)``
+  (and the same for the robot's step displacement); the robot columns are then built exactly as for a
+  world-frame model (the close-range vector's distance does not depend on the frame);
 * the mean, local -> world, into the returned Gaussians: ``x (c, s) + y (-s, c)``;
 * the covariance, local -> world: ``[xx, yy, xy]`` is a fixed linear map of ``[sx^2, sy^2, rho sx sy]``
   per agent (:attr:`AgentFrames.cov`), one broadcast multiply and one sum for all K nodes.
@@ -31,10 +30,9 @@ class AgentFrames:
     vectors ``r`` (K, 2), as (K, N, 2); ``to_local`` (N, 2, 2) the same per (node, agent) vector;
     ``col0`` / ``col1`` (N, 2): the world images of the local x / y axes; ``cov`` (3, 3, 1, N): the
     per-agent map ``[a, b, cxy] -> [xx, yy, xy]`` of a local covariance (``a = sx^2``, ``b = sy^2``,
-    ``cxy = rho sx sy``) to the world one. ``robot_q`` (D, N * embed): for the decoder's robot weights
-    ``w_robot`` (D, embed) (blocks of 2 rows per vector), each agent's ``R_a w_block`` (None without)."""
+    ``cxy = rho sx sy``) to the world one."""
 
-    def __init__(self, frame: torch.Tensor, w_robot: torch.Tensor | None = None):
+    def __init__(self, frame: torch.Tensor):
         frame = frame.detach().float().contiguous()
         n = frame.shape[0]
         c, s = frame[:, 0], frame[:, 1]
@@ -51,11 +49,6 @@ class AgentFrames:
         ])  # (3, 3, N)
         self.cov = cov.view(3, 3, 1, n).contiguous()
         self.cov_cols = [self.cov[:, j].contiguous() for j in range(3)]  # (3, 1, N): the weights of a, b, cxy
-        self.robot_q = None
-        if w_robot is not None:  # Q[j, a, e] = sum_i R_a[j, i] w[i, e], per 2-row block of w
-            rot = self.to_local.transpose(1, 2)  # R_a, (N, 2, 2)
-            blocks = [torch.einsum("aji,ie->jae", rot, w_robot[i : i + 2]) for i in range(0, w_robot.shape[0], 2)]
-            self.robot_q = torch.cat(blocks, 0).reshape(w_robot.shape[0], -1).contiguous()
 
     @property
     def n(self) -> int:

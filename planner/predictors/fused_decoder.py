@@ -12,27 +12,25 @@ training), rearranged for speed at one torch thread:
 * the matrix products run in ``float32`` or ``bfloat16`` (``precision``); the cell state, the gate
   arithmetic and the Gaussian head stay in float32 either way;
 * the embedding folds the robot input's normalisation and the per-agent ``kind`` input into one tiny
-  product, and the head folds the output scale (as before). It is linear in the robot input
-  ``r - mu_prev`` (and, ``robot_vel``, in the robot's step displacement ``v``), so that input never
-  enters the rows: the rows' product reads ``mu_prev`` (``pos``, weights ``-W_r``) and ONE tiny product
-  per step adds ``[r | v] @ Q`` per node, ``Q`` (2 or 4, N * embed) holding ``W_r`` (and ``W_v``) for
-  every agent;
-* the issue-10 options: ``agent_frame`` models see and predict in each agent's heading frame, so the
-  rows live in that frame (``pos``, ``base``, ``p0``, ``vel``), ``Q`` holds each agent's rotation
-  ``R_a W^T`` (precomputed per root, :class:`~planner.predictors.agent_frames.AgentFrames`) and the
-  returned mean and covariance are rotated back to the world; ``robot_prox`` (the close-range vector,
-  ``features.robot_columns``, not linear) is built from ``r - mu_prev`` in a contiguous scratch and
-  added by one more tiny product; ``social`` is encoder-only (its decoder input is 0 in normalised
-  units), its weight columns are dropped.
+  product, and the head folds the output scale (as before);
+* the issue-10 options: ``robot_vel`` (the robot's step displacement) and ``robot_prox`` (the
+  close-range vector, ``features.robot_columns``) are more robot columns, normalised by the same fold;
+  ``social`` is encoder-only (its decoder input is 0 in normalised units), so its weight columns are
+  dropped; ``agent_frame`` models see and predict in each agent's heading frame, so their rows live in
+  that frame (``pos``, ``base``, ``p0``, ``vel``), the robot is rotated into every agent's frame by one
+  tiny product (``r (K, 2) @ q (2, 2N)``) before the robot columns are built as for any model, and the
+  returned mean and covariance are rotated back to the world (per-root rotations precomputed in
+  :class:`~planner.predictors.agent_frames.AgentFrames`).
 
 Row layouts (one row per sequence, i.e. per (node, agent)):
 
 * hidden rows, compute dtype: ``[e (embed) | 1 | h_0 | 1 | h_1 | ... | 1 | h_{L-1}]``; columns from
   ``embed`` on are the recurrent state (:attr:`Layout.state`), ones included, as the pool stores them;
-* cell rows, float32: ``[c_0 | ... | c_{L-1} | agent_in (2) | kind (1, use_kind models) | 1 | pos (2) |
-  base (2, residual_cv models)]``; ``agent_in .. 1`` (``.. pos`` for robot models) is the embedding's
-  row input, ``pos`` the agent's latest predicted mean, ``base`` its constant-velocity position at the
-  node's depth (world frame; the agent's own frame for agent_frame models).
+* cell rows, float32: ``[c_0 | ... | c_{L-1} | agent_in (2) | robot (robot models) | kind (1,
+  use_kind models) | 1 | pos (2) | base (2, residual_cv models)]``; ``agent_in .. 1`` is the embedding's
+  input, ``pos`` the agent's latest predicted mean, ``base`` its constant-velocity position at the
+  node's depth (world frame; the agent's own frame for agent_frame models). ``robot`` holds ``rel``
+  (robot minus agent), then ``vel`` (robot_vel) and ``prox`` (robot_prox), 2 raw columns each.
 
 A model config change that adds decoder inputs must extend :class:`Layout` and
 :meth:`FusedDecoder.step` the way ``decode_step`` builds them; ``tests/planner/test_fused_decoder.py``
@@ -109,21 +107,33 @@ class Layout:
         return slice(a, a + 2)
 
     @property
+    def robot_width(self) -> int:
+        return 2 * (1 + self.vel + self.prox) if self.robot else 0
+
+    def _robot_part(self, i: int) -> slice:
+        a = self.agent_in.stop + 2 * i
+        return slice(a, a + 2)
+
+    @property
+    def robot_cols(self) -> slice | None:
+        """rel (robot minus agent) (2), then vel (2, robot_vel), then prox (2, robot_prox)."""
+        return slice(self.agent_in.stop, self.agent_in.stop + self.robot_width) if self.robot else None
+
+    @property
     def kind_col(self) -> int | None:
-        return self.agent_in.stop if self.kind else None
+        return self.agent_in.stop + self.robot_width if self.kind else None
 
     @property
     def one_col(self) -> int:
-        return self.agent_in.stop + int(self.kind)
+        return self.agent_in.stop + self.robot_width + int(self.kind)
+
+    @property
+    def emb_in(self) -> slice:
+        return slice(self.agent_in.start, self.one_col + 1)
 
     @property
     def pos(self) -> slice:
         return slice(self.one_col + 1, self.one_col + 3)
-
-    @property
-    def emb_in(self) -> slice:
-        """The embedding's row input: ``[agent_in, kind, 1]``, and ``pos`` for robot models."""
-        return slice(self.agent_in.start, self.pos.stop if self.robot else self.one_col + 1)
 
     @property
     def base(self) -> slice | None:
@@ -132,11 +142,6 @@ class Layout:
     @property
     def c_width(self) -> int:
         return self.one_col + 3 + 2 * self.residual
-
-    @property
-    def robot_in(self) -> int:
-        """Width of the per-step robot input ``[r, (v)]`` of the robot product (0: no-robot model)."""
-        return 2 + 2 * self.vel if self.robot else 0
 
 
 class _Views:
@@ -160,10 +165,11 @@ class _Views:
         self.agent_in = c[:, lay.agent_in]
         self.pos = c[:, lay.pos]
         self.base = None if lay.base is None else c[:, lay.base]
-        if lay.robot:  # [r, (v)] per node (first K rows) or per (node, agent) (all B rows)
-            self.rin = ws.rin[:b]
+        rc = lay.robot_cols
+        self.robot = None if rc is None else c[:, rc.start : rc.start + 2]
+        self.vel = c[:, rc.start + 2 : rc.start + 4] if lay.vel else None
+        self.prox = c[:, rc.stop - 2 : rc.stop] if lay.prox else None
         if lay.prox:
-            self.rel = ws.rel[:b]
             self.dist, self.gain, self.core2 = ws.dist[:b], ws.gain[:b], ws.core2[:b]
         if lay.frame:
             self.world, self.turn = ws.world[: 3 * b], ws.turn
@@ -201,12 +207,9 @@ class Workspace:
         self.cn = torch.zeros(r, lay.hidden)
         self.h32 = torch.zeros(r, lay.hidden)
         self.head_t = torch.zeros(5, r)
-        if lay.robot:  # the robot product's input
-            self.rin = torch.zeros(r, lay.robot_in)
-        if lay.frame:  # agent_frame scratch: robot positions in the agents' frames, covariance rotation
+        if lay.frame:  # agent_frame scratch: robot vectors in the agents' frames, covariance rotation
             self.turn, self.world = torch.zeros(2 * r), torch.zeros(3 * r)
-        if lay.prox:  # close-range vector: robot minus agent (then the vector), distance, gain, core length^2
-            self.rel = torch.zeros(r, 2)
+        if lay.prox:  # close-range vector: distance, gain, the core length squared
             self.dist, self.gain, self.core2 = torch.zeros(r), torch.zeros(r), torch.full((r,), PROX_CORE_M**2)
         self.rows = r
         self._views.clear()
@@ -229,9 +232,8 @@ class FusedDecoder:
         cfg = model.config
         self.config, self.dtype, self.layout = cfg, dtype, Layout.of(cfg)
         lay = self.layout
-        self._tiles: dict[int, torch.Tensor] = {}
         with torch.no_grad():
-            self.w_emb, self.w_robot, self.w_prox = self._embedding(model)
+            self.w_emb = self._embedding(model)
             self.w_layers = [self._layer(model.decoder, j).to(dtype).contiguous() for j in range(lay.layers)]
             scale = float(model.target_std)
             hw, hb = model.head.weight.detach().clone().float(), model.head.bias.detach().clone().float()
@@ -241,50 +243,23 @@ class FusedDecoder:
             self.w_head, self.b_head = hw.contiguous(), hb[:, None].contiguous()
         self.ls_lo, self.ls_hi = LOG_SIGMA_MIN + math.log(scale), LOG_SIGMA_MAX + math.log(scale)
 
-    def _embedding(self, model: ResponseRNN):
-        """The embedding's pre-activation of ``decode_step`` as products, float32 (robot columns'
-        normalisation folded in, the social columns (0 in the decoder) dropped):
-
-        * ``w_emb`` (row inputs, embed): ``[agent_in, kind, 1, (pos)] @ w_emb``, ``pos`` weighted
-          ``-W_r`` (the robot input is ``r - pos``);
-        * ``w_robot`` (2 or 4, embed): ``[r, (v)] @ w_robot`` the rest of the robot position (and
-          velocity) term (None: no-robot model); ``w_prox`` (2, embed) the close-range vector's."""
-        cfg, lay = self.config, self.layout
+    def _embedding(self, model: ResponseRNN) -> torch.Tensor:
+        """(inputs + 1, embed) float32: ``[agent_in, robot (raw), kind, 1] @ w`` = the embedding's
+        pre-activation of ``decode_step`` (the robot columns' normalisation folded in, the social
+        columns, 0 in the decoder, dropped)."""
+        cfg = self.config
         lin = model.embed[0]
         w, b = lin.weight.detach().clone().float(), lin.bias.detach().clone().float()
-        w_robot = w_prox = w_pos = None
+        parts = [w[:, : 2 + cfg.robot_dim]]
         if cfg.uses_robot:
             r = slice(2, 2 + cfg.robot_dim)
             std, mean = model.in_std[r].float(), model.in_mean[r].float()
             b -= (w[:, r] * (mean / std)).sum(1)
-            wr = w[:, r] / std  # rel, (vel), (prox): robot_columns' order
-            w_pos = -wr[:, :2]
-            w_robot = wr[:, : lay.robot_in].t().contiguous()
-            if lay.prox:
-                w_prox = wr[:, lay.robot_in : lay.robot_in + 2].t().contiguous()
-        rows = [w[:, :2]]
+            parts[0] = torch.cat([w[:, :2], w[:, r] / std], 1)
         if cfg.use_kind:
             k0 = 2 + cfg.robot_dim + SOCIAL_DIM * int(cfg.social)
-            rows.append(w[:, k0 : k0 + 1])
-        rows.append(b[:, None])
-        if w_pos is not None:
-            rows.append(w_pos)
-        w_emb = torch.cat(rows, 1).t().contiguous()
-        assert w_emb.shape[0] == lay.emb_in.stop - lay.emb_in.start
-        return w_emb, w_robot, w_prox
-
-    def frames(self, frame: torch.Tensor) -> AgentFrames:
-        """A root's agent frames (N, 2) with this decoder's robot product rotated into each of them."""
-        return AgentFrames(frame, self.w_robot)
-
-    def _tiled(self, n: int) -> torch.Tensor:
-        """``w_robot`` repeated for N agents (world-frame models): (2 or 4, N * embed), cached per N."""
-        q = self._tiles.get(n)
-        if q is None:
-            if len(self._tiles) >= 64:
-                self._tiles.clear()
-            q = self._tiles[n] = self.w_robot.repeat(1, n).contiguous()
-        return q
+            parts.append(w[:, k0 : k0 + 1])
+        return torch.cat([torch.cat(parts, 1).t(), b[None]], 0).contiguous()
 
     def _layer(self, lstm: torch.nn.LSTM, j: int) -> torch.Tensor:
         """(in + 1 + hidden, 4 hidden) float32 ``[W_ih | b | W_hh]^T``, g-gate columns doubled."""
@@ -306,8 +281,9 @@ class FusedDecoder:
              robot_vel: torch.Tensor | None = None, frames: AgentFrames | None = None):
         """Advance the first ``k * n`` rows of ``ws`` one decoder step, in place.
 
-        robot: (k, 1, 2) or (k, n, 2) world-frame robot input position (None: no-robot model);
-        robot_vel: the robot's displacement over this step, same shape (``robot_vel`` models); p0 (n, 2)
+        robot: (k, 1, 2) or (k, n, 2) world-frame robot input position (None: no-robot model), float32
+        for agent_frame models; robot_vel: the robot's displacement over this step, same shape and dtype
+        (``robot_vel`` models); p0 (n, 2)
         the agents' root positions; vel (n, 2) their last displacement (residual_cv models); frames: the
         root's agent frames (``agent_frame`` models: p0, vel and the rows' positions are in those frames).
         Returns (mu (k, n, 2), sigma (k, n, 2), rho (k, n)), fresh contiguous float64 arrays, world frame."""
@@ -317,9 +293,9 @@ class FusedDecoder:
             raise ValueError("an agent_frame model's step needs the root's agent frames (one per agent)")
         v = ws.views(b)
         pos = v.pos.view(k, n, 2)
-        torch.mm(v.emb_in, self.w_emb, out=v.emb_out)
         if lay.robot:
-            self._add_robot(v, k, n, robot, pos, robot_vel, frames)
+            self._robot_inputs(v, k, n, robot, pos, robot_vel, frames)
+        torch.mm(v.emb_in, self.w_emb, out=v.emb_out)
         if self.dtype != torch.float32:  # ReLU, then cast into the row
             v.e.copy_(v.emb_out.relu_())
         else:
@@ -357,36 +333,24 @@ class FusedDecoder:
             frames.gaussian_to_world(g, sigma, rho, v.world.view(3, k, n))
         return mu.numpy(), sigma.numpy(), rho.numpy()
 
-    def _add_robot(self, v: _Views, k: int, n: int, robot, pos, robot_vel, frames) -> None:
-        """Add the robot's terms to the embedding pre-activation ``v.emb_out`` (the rows' product already
-        holds ``-W_r pos``): ``[r, (v)] @ Q`` per node (robot (k, 1, 2)) or ``[r, (v)] @ w_robot`` per
-        row (robot (k, n, 2)), in the agents' frames where ``frames`` is given; then the close-range
-        vector ``rel / sqrt(d^2 + c^2) exp(-d / s)`` of ``rel = r - pos`` (robot_prox)."""
+    def _robot_inputs(self, v: _Views, k: int, n: int, robot, pos, robot_vel, frames) -> None:
+        """The robot columns of the rows, raw (``w_emb`` normalises them): robot minus agent ``rel``,
+        (the robot's step displacement), (the close-range vector ``rel / sqrt(d^2 + c^2) exp(-d / s)``),
+        in the agents' frames where ``frames`` is given."""
         lay = self.layout
-        if robot_vel is None and lay.vel:
-            raise ValueError("a robot_vel model's step needs the robot's step displacement")
-        per_node = robot.shape[1] == 1
-        rin = v.rin[:k] if per_node else v.rin
-        if per_node:  # the planner's case: one robot per node
-            rin[:, :2].copy_(robot.view(k, 2))
-            if lay.vel:
-                rin[:, 2:].copy_(robot_vel.view(k, 2))
-            q = self._tiled(n) if frames is None else frames.robot_q
-            v.emb_out.view(k, n * lay.embed).addmm_(rin, q)
-            r_loc = rin[:, :2].view(k, 1, 2)
-            if frames is not None and lay.prox:
-                r_loc = frames.to_frames(r_loc, v.turn)
-        else:  # one robot per (node, agent): evaluation on recorded windows
-            for cols, x in ((slice(0, 2), robot), (slice(2, 4), robot_vel if lay.vel else None)):
-                if x is not None:
-                    x = x.float()
-                    rin[:, cols].copy_((x if frames is None else frames.to_frames(x, v.turn)).reshape(k * n, 2))
-            v.emb_out.addmm_(rin, self.w_robot)
-            r_loc = rin[:, :2].view(k, n, 2)
-        if lay.prox:  # rel / sqrt(d^2 + c^2) / exp(d / s), computed in place in ``rel``
-            rel = torch.sub(r_loc, pos, out=v.rel.view(k, n, 2))
+        rel = v.robot.view(k, n, 2)
+        if frames is not None:
+            robot = frames.to_frames(robot, v.turn)
+        torch.sub(robot, pos, out=rel)
+        if lay.vel:
+            if robot_vel is None:
+                raise ValueError("a robot_vel model's step needs the robot's step displacement")
+            rv = robot_vel.view(k, -1, 2)
+            if frames is not None:
+                rv = frames.to_frames(rv, v.turn)
+            v.vel.view(k, n, 2).copy_(rv.expand(k, n, 2))
+        if lay.prox:  # the distance is the same in either frame
             d = torch.linalg.vector_norm(rel, dim=-1, out=v.dist.view(k, n))
             gain = torch.addcmul(v.core2.view(k, n), d, d, out=v.gain.view(k, n)).rsqrt_()
-            gain.div_(d.div_(PROX_SCALE_M).exp_())
-            rel.mul_(gain.unsqueeze(-1))
-            v.emb_out.addmm_(v.rel, self.w_prox)
+            gain.div_(d.div_(PROX_SCALE_M).exp_())  # / exp(d / s): 0, not subnormal, far away
+            torch.mul(rel, gain.unsqueeze(-1), out=v.prox.view(k, n, 2))

@@ -255,7 +255,7 @@ class RNNPredictor:
         with torch.inference_mode():
             h, c = self.model.encode(feats, valid)
             agent_in = self.model.normalise_agent(first)
-        frames = None if frame is None else self.decoder.frames(frame)  # the rows stay in the agents' frames
+        frames = None if frame is None else AgentFrames(frame)  # the rows stay in the agents' frames
         hx = torch.zeros(n, lay.state_width, dtype=self.decoder.dtype)
         cx = torch.zeros(n, lay.c_width)
         for j in range(lay.layers):
@@ -320,10 +320,11 @@ class RNNPredictor:
         robot = rvel = None
         if self.lookahead is not None:
             now, nxt = np.asarray(robot_now, dtype=np.float64), np.asarray(robot_next, dtype=np.float64)
-            robot = torch.from_numpy(np.ascontiguousarray(self._robot(now, nxt))).view(k, -1, 2)
+            dt = np.float32 if self.layout.frame else np.float64  # rotated by a float32 product
+            robot = torch.from_numpy(np.ascontiguousarray(self._robot(now, nxt), dtype=dt)).view(k, -1, 2)
             if self.layout.vel:
                 dv = nxt - now if robot_vel is None else np.asarray(robot_vel, dtype=np.float64)
-                rvel = torch.from_numpy(np.ascontiguousarray(dv)).view(k, -1, 2)
+                rvel = torch.from_numpy(np.ascontiguousarray(dv, dtype=dt)).view(k, -1, 2)
         mu, sigma, rho = self.decoder.step(ws, k, n, robot, states.p0, states.vel, rvel, states.frames)
         ws.version += 1
         new = RNNStates(v.x_state, v.c_all, k, n, states.p0, states.vel, self.layout, ws, ws.version, states.frames)
