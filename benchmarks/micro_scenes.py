@@ -4,12 +4,15 @@ time, then ``RESULT {json}``.
 
     python benchmarks/micro_scenes.py [--planners mcts-rnn,mcts-cv] [--seeds 10] [--iterations 10]
         [--option key=value ...]   (planner options, e.g. preset=paper, safety=false)
+        [--checkpoint CKPT]        (the mcts-rnn* response model, e.g. planner/predictors/models/
+                                    response_rnn_vci_sumo_dt1; default: the planner's shipped default)
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import sys
 import time
 
 import numpy as np
@@ -36,8 +39,16 @@ def main(argv=None) -> dict:
     ap.add_argument("--first-seed", type=int, default=0)
     ap.add_argument("--iterations", type=int, default=10)
     ap.add_argument("--option", action="append", default=[], metavar="KEY=VALUE")
+    ap.add_argument("--checkpoint", default=None, metavar="CKPT",
+                    help="response-RNN checkpoint (CKPT, CKPT.pt or CKPT.json) for the mcts-rnn* planners")
     args = ap.parse_args(argv)
     options = {"iterations": args.iterations}
+    if args.checkpoint:
+        from sumo_crowd.planners import checkpoint_sha256, load_checkpoint_predictor
+
+        load_checkpoint_predictor(args.checkpoint)  # a missing / corrupt file fails before any episode
+        options["checkpoint"] = args.checkpoint
+        options["checkpoint_sha256"] = checkpoint_sha256(args.checkpoint)
     for item in args.option:
         k, _, v = item.partition("=")
         options[k] = parse_value(v)
@@ -48,6 +59,8 @@ def main(argv=None) -> dict:
             t0 = time.perf_counter()
             for seed in range(args.first_seed, args.first_seed + args.seeds):
                 opts = dict(options) if planner.startswith("mcts") else {}
+                if not planner.startswith("mcts-rnn"):
+                    opts = {k: v for k, v in opts.items() if not k.startswith("checkpoint")}
                 r = run_episode(SCENES[scene], planner, seed, sim=KinematicSimulator(), planner_options=opts)
                 rows.append(r.summary)
             wall = time.perf_counter() - t0
@@ -71,4 +84,10 @@ def main(argv=None) -> dict:
 
 
 if __name__ == "__main__":
-    main()
+    from sumo_crowd.errors import UserError
+
+    try:
+        main()
+    except UserError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        raise SystemExit(2) from None

@@ -32,15 +32,15 @@ EVALUATION_DATA = "vci"
 FALLBACK_DATA = ("vci", "dut")
 """Where ``load_default`` looks, in order, when the planner's set does not ship a lookahead."""
 
-PLANNER_DATA = "vci_sumo"
-"""The training-data set of the planner-facing default (``load_default(1)``, used by ``mcts-rnn``).
-Issue 10 (docs/robot_response.md): on held-out DUT and CITR clips and unseen SUMO episodes the DUT +
-CITR + SUMO dt1 model is below or level with every earlier default on every dataset (DUT ADE -10 % vs CV,
-CITR -8 %, SUMO level with CV; issue 3's DUT + SUMO model: -7 %, -1 %, +3 %), and the DUT + CITR set,
-best on the real data, is 17 % worse than CV on SUMO. Closed-loop planning with it was not re-measured;
-its predicted sigma is smaller than the issue-3 default's, so SEF1's proximity term prices nearness
-lower unless ``CostWeights.sigma_floor`` is set (see docs/predictor.md, "Why the RNN planner
-collides")."""
+PLANNER_DATA = "mixed"
+"""The training-data set of the planner-facing default (``load_default(1)``, used by ``mcts-rnn`` in the
+SUMO and kinematic worlds). Kept at issue 3's DUT + SUMO set: the SUMO results so far were measured with
+it (docs/predictor.md, 40 SUMO episodes: 8/40 collisions with the mixed dt1 model, 12/40 with the
+DUT-only one). Issue 10 (docs/robot_response.md): on held-out DUT and CITR clips and unseen SUMO episodes
+the DUT + CITR + SUMO dt1 model (``vci_sumo``) is below or level with this one on every dataset (DUT ADE
+-10 % vs CV, CITR -8 %, SUMO level with CV; this set: -7 %, -1 %, +3 %); its closed-loop A/B is in
+docs/robot_response.md ("Planner A/B"). Select it with ``--checkpoint`` (the path of
+``default_path(1, "vci_sumo")``)."""
 
 
 def _check(lookahead, data: str) -> None:

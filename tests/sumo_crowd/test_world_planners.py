@@ -38,3 +38,16 @@ def test_precision_option_reaches_the_rnn_predictor():
     assert load_checkpoint_predictor(ckpt, precision="float32") is a  # cached per precision
     b = make_planner("mcts-rnn", iterations=1, checkpoint=str(ckpt), precision="bfloat16").predictor
     assert b.precision == "bfloat16" and b.model is a.model
+
+
+@pytest.mark.parametrize("data", ["vci", "vci_sumo"])
+def test_checkpoint_option_selects_the_shipped_issue10_sets(data):
+    """The planner's default stays issue 3's set; ``--checkpoint`` picks the DUT + CITR (+ SUMO) models."""
+    from planner.predictors import checkpoint, defaults
+
+    default = make_planner("mcts-rnn", iterations=1).predictor
+    assert default.meta["weights_sha256"] == checkpoint.read_meta(defaults.default_path(1, defaults.PLANNER_DATA))["weights_sha256"]
+    ckpt = defaults.default_path(1, data)
+    chosen = make_planner("mcts-rnn", iterations=1, checkpoint=str(ckpt)).predictor
+    assert chosen.meta["weights_sha256"] == checkpoint.read_meta(ckpt)["weights_sha256"] != default.meta["weights_sha256"]
+    assert chosen.model.config.agent_frame and chosen.model.config.robot_vel and chosen.model.config.robot_prox
