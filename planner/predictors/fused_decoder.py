@@ -12,16 +12,25 @@ training), rearranged for speed at one torch thread:
 * the matrix products run in ``float32`` or ``bfloat16`` (``precision``); the cell state, the gate
   arithmetic and the Gaussian head stay in float32 either way;
 * the embedding folds the robot input's normalisation and the per-agent ``kind`` input into one tiny
-  product, and the head folds the output scale (as before).
+  product, and the head folds the output scale (as before);
+* the issue-10 options: ``robot_vel`` (the robot's step displacement) and ``robot_prox`` (the
+  close-range vector, ``features.robot_columns``) are more robot columns, normalised by the same fold;
+  ``social`` is encoder-only (its decoder input is 0 in normalised units), so its weight columns are
+  dropped; ``agent_frame`` models see and predict in each agent's heading frame, so their rows live in
+  that frame (``pos``, ``base``, ``p0``, ``vel``), the robot is rotated into every agent's frame by one
+  tiny product (``r (K, 2) @ q (2, 2N)``) before the robot columns are built as for any model, and the
+  returned mean and covariance are rotated back to the world (per-root rotations precomputed in
+  :class:`~planner.predictors.agent_frames.AgentFrames`).
 
 Row layouts (one row per sequence, i.e. per (node, agent)):
 
 * hidden rows, compute dtype: ``[e (embed) | 1 | h_0 | 1 | h_1 | ... | 1 | h_{L-1}]``; columns from
   ``embed`` on are the recurrent state (:attr:`Layout.state`), ones included, as the pool stores them;
-* cell rows, float32: ``[c_0 | ... | c_{L-1} | agent_in (2) | robot (2, robot models) | kind (1,
+* cell rows, float32: ``[c_0 | ... | c_{L-1} | agent_in (2) | robot (robot models) | kind (1,
   use_kind models) | 1 | pos (2) | base (2, residual_cv models)]``; ``agent_in .. 1`` is the embedding's
-  input, ``pos`` the agent's latest predicted mean (world frame), ``base`` its constant-velocity
-  position at the node's depth.
+  input, ``pos`` the agent's latest predicted mean, ``base`` its constant-velocity position at the
+  node's depth (world frame; the agent's own frame for agent_frame models). ``robot`` holds ``rel``
+  (robot minus agent), then ``vel`` (robot_vel) and ``prox`` (robot_prox), 2 raw columns each.
 
 A model config change that adds decoder inputs must extend :class:`Layout` and
 :meth:`FusedDecoder.step` the way ``decode_step`` builds them; ``tests/planner/test_fused_decoder.py``
@@ -36,6 +45,8 @@ from dataclasses import dataclass
 import numpy as np
 import torch
 
+from planner.predictors.agent_frames import AgentFrames
+from planner.predictors.features import PROX_CORE_M, PROX_SCALE_M, SOCIAL_DIM
 from planner.predictors.response_rnn import LOG_SIGMA_MAX, LOG_SIGMA_MIN, RHO_MAX, ModelConfig, ResponseRNN
 
 
@@ -49,10 +60,15 @@ class Layout:
     robot: bool
     kind: bool
     residual: bool
+    vel: bool = False
+    prox: bool = False
+    frame: bool = False
 
     @classmethod
     def of(cls, cfg: ModelConfig) -> "Layout":
-        return cls(int(cfg.layers), int(cfg.hidden), int(cfg.embed), cfg.uses_robot, bool(cfg.use_kind), bool(cfg.residual_cv))
+        robot = cfg.uses_robot
+        return cls(int(cfg.layers), int(cfg.hidden), int(cfg.embed), robot, bool(cfg.use_kind), bool(cfg.residual_cv),
+                   robot and bool(cfg.robot_vel), robot and bool(cfg.robot_prox), bool(cfg.agent_frame))
 
     # hidden rows ------------------------------------------------------------------------------
     @property
@@ -91,17 +107,25 @@ class Layout:
         return slice(a, a + 2)
 
     @property
+    def robot_width(self) -> int:
+        return 2 * (1 + self.vel + self.prox) if self.robot else 0
+
+    def _robot_part(self, i: int) -> slice:
+        a = self.agent_in.stop + 2 * i
+        return slice(a, a + 2)
+
+    @property
     def robot_cols(self) -> slice | None:
-        a = self.agent_in.stop
-        return slice(a, a + 2) if self.robot else None
+        """rel (robot minus agent) (2), then vel (2, robot_vel), then prox (2, robot_prox)."""
+        return slice(self.agent_in.stop, self.agent_in.stop + self.robot_width) if self.robot else None
 
     @property
     def kind_col(self) -> int | None:
-        return self.agent_in.stop + 2 * self.robot if self.kind else None
+        return self.agent_in.stop + self.robot_width if self.kind else None
 
     @property
     def one_col(self) -> int:
-        return self.agent_in.stop + 2 * self.robot + int(self.kind)
+        return self.agent_in.stop + self.robot_width + int(self.kind)
 
     @property
     def emb_in(self) -> slice:
@@ -140,8 +164,15 @@ class _Views:
         self.h32_t = self.h32.t()
         self.agent_in = c[:, lay.agent_in]
         self.pos = c[:, lay.pos]
-        self.robot = None if lay.robot_cols is None else c[:, lay.robot_cols]
         self.base = None if lay.base is None else c[:, lay.base]
+        rc = lay.robot_cols
+        self.robot = None if rc is None else c[:, rc.start : rc.start + 2]
+        self.vel = c[:, rc.start + 2 : rc.start + 4] if lay.vel else None
+        self.prox = c[:, rc.stop - 2 : rc.stop] if lay.prox else None
+        if lay.prox:
+            self.dist, self.gain, self.core2 = ws.dist[:b], ws.gain[:b], ws.core2[:b]
+        if lay.frame:
+            self.world, self.turn = ws.world[: 3 * b], ws.turn
 
 
 class Workspace:
@@ -176,6 +207,10 @@ class Workspace:
         self.cn = torch.zeros(r, lay.hidden)
         self.h32 = torch.zeros(r, lay.hidden)
         self.head_t = torch.zeros(5, r)
+        if lay.frame:  # agent_frame scratch: robot vectors in the agents' frames, covariance rotation
+            self.turn, self.world = torch.zeros(2 * r), torch.zeros(3 * r)
+        if lay.prox:  # close-range vector: distance, gain, the core length squared
+            self.dist, self.gain, self.core2 = torch.zeros(r), torch.zeros(r), torch.full((r,), PROX_CORE_M**2)
         self.rows = r
         self._views.clear()
 
@@ -210,14 +245,21 @@ class FusedDecoder:
 
     def _embedding(self, model: ResponseRNN) -> torch.Tensor:
         """(inputs + 1, embed) float32: ``[agent_in, robot (raw), kind, 1] @ w`` = the embedding's
-        pre-activation of ``decode_step`` (robot input normalisation folded in)."""
+        pre-activation of ``decode_step`` (the robot columns' normalisation folded in, the social
+        columns, 0 in the decoder, dropped)."""
+        cfg = self.config
         lin = model.embed[0]
         w, b = lin.weight.detach().clone().float(), lin.bias.detach().clone().float()
-        if self.config.uses_robot:
-            std, mean = model.in_std[2:4].float(), model.in_mean[2:4].float()
-            b -= (w[:, 2:4] * (mean / std)).sum(1)
-            w[:, 2:4] /= std
-        return torch.cat([w.t(), b[None]], 0).contiguous()
+        parts = [w[:, : 2 + cfg.robot_dim]]
+        if cfg.uses_robot:
+            r = slice(2, 2 + cfg.robot_dim)
+            std, mean = model.in_std[r].float(), model.in_mean[r].float()
+            b -= (w[:, r] * (mean / std)).sum(1)
+            parts[0] = torch.cat([w[:, :2], w[:, r] / std], 1)
+        if cfg.use_kind:
+            k0 = 2 + cfg.robot_dim + SOCIAL_DIM * int(cfg.social)
+            parts.append(w[:, k0 : k0 + 1])
+        return torch.cat([torch.cat(parts, 1).t(), b[None]], 0).contiguous()
 
     def _layer(self, lstm: torch.nn.LSTM, j: int) -> torch.Tensor:
         """(in + 1 + hidden, 4 hidden) float32 ``[W_ih | b | W_hh]^T``, g-gate columns doubled."""
@@ -235,17 +277,24 @@ class FusedDecoder:
         return Workspace(self, rows)
 
     # ----------------------------------------------------------------- the step
-    def step(self, ws: Workspace, k: int, n: int, robot: torch.Tensor | None, p0: torch.Tensor, vel: torch.Tensor | None):
+    def step(self, ws: Workspace, k: int, n: int, robot: torch.Tensor | None, p0: torch.Tensor, vel: torch.Tensor | None,
+             robot_vel: torch.Tensor | None = None, frames: AgentFrames | None = None):
         """Advance the first ``k * n`` rows of ``ws`` one decoder step, in place.
 
-        robot: (k, 1, 2) world-frame robot input position per node (None: no-robot model); p0 (n, 2)
-        the agents' root positions; vel (n, 2) their last displacement (residual_cv models).
-        Returns (mu (k, n, 2), sigma (k, n, 2), rho (k, n)), fresh contiguous float64 arrays."""
+        robot: (k, 1, 2) or (k, n, 2) world-frame robot input position (None: no-robot model), float32
+        for agent_frame models; robot_vel: the robot's displacement over this step, same shape and dtype
+        (``robot_vel`` models); p0 (n, 2)
+        the agents' root positions; vel (n, 2) their last displacement (residual_cv models); frames: the
+        root's agent frames (``agent_frame`` models: p0, vel and the rows' positions are in those frames).
+        Returns (mu (k, n, 2), sigma (k, n, 2), rho (k, n)), fresh contiguous float64 arrays, world frame."""
         b = k * n
+        lay = self.layout
+        if lay.frame and (frames is None or frames.n != n):
+            raise ValueError("an agent_frame model's step needs the root's agent frames (one per agent)")
         v = ws.views(b)
         pos = v.pos.view(k, n, 2)
-        if v.robot is not None:  # robot input r - mu_prev, world frame (normalised by w_emb)
-            torch.sub(robot, pos, out=v.robot.view(k, n, 2))
+        if lay.robot:
+            self._robot_inputs(v, k, n, robot, pos, robot_vel, frames)
         torch.mm(v.emb_in, self.w_emb, out=v.emb_out)
         if self.dtype != torch.float32:  # ReLU, then cast into the row
             v.e.copy_(v.emb_out.relu_())
@@ -268,15 +317,40 @@ class FusedDecoder:
         g = torch.addmm(self.b_head, self.w_head, v.h32_t, out=v.head_t)  # (5, B), float32
         g[2:4].clamp_(self.ls_lo, self.ls_hi).exp_()
         g[4].tanh_().mul_(RHO_MAX)
+        origin = p0
         if v.base is not None:  # residual on the constant-velocity position at this depth
-            base = v.base.view(k, n, 2)
-            base += vel
-            torch.add(g[:2].t().view(k, n, 2), base, out=pos)
-        else:
-            torch.add(g[:2].t().view(k, n, 2), p0, out=pos)
+            origin = v.base.view(k, n, 2)
+            origin += vel
+        torch.add(g[:2].t().view(k, n, 2), origin, out=pos)
         out = torch.empty(5 * b, dtype=torch.float64)  # mu | sigma | rho, each contiguous
         mu, sigma, rho = out[: 2 * b].view(k, n, 2), out[2 * b : 4 * b].view(k, n, 2), out[4 * b :].view(k, n)
-        mu.copy_(pos)
-        sigma.copy_(g[2:4].t().view(k, n, 2))
-        rho.copy_(g[4].view(k, n))
+        if frames is None:
+            mu.copy_(pos)
+            sigma.copy_(g[2:4].t().view(k, n, 2))
+            rho.copy_(g[4].view(k, n))
+        else:
+            frames.to_world(pos, mu)
+            frames.gaussian_to_world(g, sigma, rho, v.world.view(3, k, n))
         return mu.numpy(), sigma.numpy(), rho.numpy()
+
+    def _robot_inputs(self, v: _Views, k: int, n: int, robot, pos, robot_vel, frames) -> None:
+        """The robot columns of the rows, raw (``w_emb`` normalises them): robot minus agent ``rel``,
+        (the robot's step displacement), (the close-range vector ``rel / sqrt(d^2 + c^2) exp(-d / s)``),
+        in the agents' frames where ``frames`` is given."""
+        lay = self.layout
+        rel = v.robot.view(k, n, 2)
+        if frames is not None:
+            robot = frames.to_frames(robot, v.turn)
+        torch.sub(robot, pos, out=rel)
+        if lay.vel:
+            if robot_vel is None:
+                raise ValueError("a robot_vel model's step needs the robot's step displacement")
+            rv = robot_vel.view(k, -1, 2)
+            if frames is not None:
+                rv = frames.to_frames(rv, v.turn)
+            v.vel.view(k, n, 2).copy_(rv.expand(k, n, 2))
+        if lay.prox:  # the distance is the same in either frame
+            d = torch.linalg.vector_norm(rel, dim=-1, out=v.dist.view(k, n))
+            gain = torch.addcmul(v.core2.view(k, n), d, d, out=v.gain.view(k, n)).rsqrt_()
+            gain.div_(d.div_(PROX_SCALE_M).exp_())  # / exp(d / s): 0, not subnormal, far away
+            torch.mul(rel, gain.unsqueeze(-1), out=v.prox.view(k, n, 2))
