@@ -36,13 +36,15 @@ class BatchResult:
         return int(sum(self.errors.values()))
 
 
-def default_paired(robot_tracks: pd.DataFrame, absent_tracks: pd.DataFrame) -> dict:
-    """Disturbance around the robot's path in the robot-absent run (:mod:`sumo_crowd.metrics`) and the
-    pedestrians' extra path and time (:mod:`sumo_crowd.humans_cost`)."""
+def default_paired(robot_tracks: pd.DataFrame, absent_tracks: pd.DataFrame, robot_shape: str = "rect") -> dict:
+    """Disturbance around the robot's path in the robot-absent run (:mod:`sumo_crowd.metrics`), measured
+    around a robot body of ``robot_shape`` (the world's: a disc in the ORCA world), and the pedestrians'
+    extra path and time (:mod:`sumo_crowd.humans_cost`)."""
     from sumo_crowd.humans_cost import agent_extra_cost
     from sumo_crowd.metrics import disturbance_without_robot
 
-    return {**disturbance_without_robot(absent_tracks, robot_tracks), **agent_extra_cost(robot_tracks, absent_tracks)}
+    return {**disturbance_without_robot(absent_tracks, robot_tracks, robot_shape=robot_shape),
+            **agent_extra_cost(robot_tracks, absent_tracks)}
 
 
 def _absent_columns(res: ResultsDir, task: Task, row: dict, base: dict | None, paired_fn) -> dict:
@@ -64,7 +66,11 @@ def _absent_columns(res: ResultsDir, task: Task, row: dict, base: dict | None, p
 def finalize(res: ResultsDir, config: BatchConfig, *, paired_fn=None, ran: int = 0, skipped: int = 0,
              write_summary: bool = True) -> BatchResult:
     """Fill in robot-absent columns, rebuild ``episodes.parquet`` and ``baselines.parquet``."""
-    paired_fn = paired_fn or default_paired
+    if paired_fn is None:
+        from sumo_crowd.worlds import world_of_backend
+
+        shape = world_of_backend(config.sim).robot_shape
+        paired_fn = lambda robot_tracks, absent_tracks: default_paired(robot_tracks, absent_tracks, shape)  # noqa: E731
     rows, bases = [], []
     tasks = plan_tasks(config)
     baselines = {(t.scenario, t.seed): res.read_row(t) for t in tasks if t.absent}
