@@ -4,6 +4,20 @@
 ``mcts-cv``: the same MCTS with the constant-velocity predictor; ``potential-field``: the reactive
 baseline. The RNN is loaded lazily (``planner.predictors.defaults.load_default(lookahead=1)``).
 
+SARL (:mod:`planner.sarl`), holonomic unless said otherwise:
+
+==================  =========================================================================================
+``sarl``            the authors' published weights, ORCA look-ahead with the humans' PRIVILEGED true goals
+``sarl-cv``         the published weights, constant-velocity look-ahead (any world)
+``sarl-orca-vel``   the published weights, ORCA look-ahead without goals (each human prefers its velocity)
+``sarl-trained``    our ``sumo-crowd train-sarl`` network (shipped), ORCA look-ahead, privileged goals
+``sarl-cv-trained`` our network, constant-velocity look-ahead
+``sarl-cv-unicycle`` our unicycle network (CrowdNav's unicycle action set), constant-velocity look-ahead
+==================  =========================================================================================
+
+Option ``sarl_checkpoint=PATH`` (a ``train-sarl`` checkpoint pair) replaces the weights of any ``sarl*``
+planner; its kinematics come from the checkpoint.
+
 The ``mcts-rnn*`` planners default to ``torch_threads=1``: building one calls
 ``torch.set_num_threads(1)``, which is PROCESS-GLOBAL (pass ``torch_threads=None`` to leave torch's
 setting alone, or another count). One batched RNN step per iteration is too small to gain from more
@@ -14,7 +28,17 @@ from __future__ import annotations
 
 from planner.types import Planner
 
-PLANNER_NAMES = ("mcts-rnn", "mcts-rnn-sef2", "mcts-cv", "potential-field")
+SARL_PLANNERS = {
+    # name: (shipped checkpoint, look-ahead, goal source of the ORCA look-ahead)
+    "sarl": ("PUBLISHED", "orca", "privileged"),
+    "sarl-cv": ("PUBLISHED", "cv", "privileged"),
+    "sarl-orca-vel": ("PUBLISHED", "orca", "velocity"),
+    "sarl-trained": ("TRAINED_HOLONOMIC", "orca", "privileged"),
+    "sarl-cv-trained": ("TRAINED_HOLONOMIC", "cv", "privileged"),
+    "sarl-cv-unicycle": ("TRAINED_UNICYCLE", "cv", "privileged"),
+}
+PLANNER_NAMES = ("mcts-rnn", "mcts-rnn-sef2", "mcts-cv", "potential-field", *SARL_PLANNERS)
+_SARL_CACHE: dict = {}
 
 
 class UnknownPlannerError(KeyError, ValueError):
@@ -46,6 +70,8 @@ def make_planner(name: str, *, budget_ms: float | None = None, iterations: int |
         from planner.baselines.potential_field import PotentialFieldPlanner
 
         return PotentialFieldPlanner(**kw)
+    if name in SARL_PLANNERS:
+        return _make_sarl(name, seed, kw)
 
     from planner.mcts_planner import MCTSPlanner
 
@@ -63,3 +89,34 @@ def make_planner(name: str, *, budget_ms: float | None = None, iterations: int |
     sef = "sef2" if name == "mcts-rnn-sef2" else "sef1"
     kw.setdefault("torch_threads", 1)
     return MCTSPlanner(predictor, _mcts_config(budget_ms, iterations, seed, sef, kw), name=name)
+
+
+def load_sarl(path):
+    """(network, sidecar) of a SARL checkpoint pair, cached per process by path, size and mtime
+    (``SARLCheckpointError``, a ValueError, on any problem)."""
+    import os
+    from pathlib import Path
+
+    from planner.predictors.checkpoint import paths
+    from planner.sarl.checkpoint import SARLCheckpointError, load
+
+    pt, _ = paths(path)
+    try:
+        st = os.stat(pt)
+    except OSError:
+        raise SARLCheckpointError(f"SARL checkpoint weights {pt} are missing") from None
+    key = (str(Path(pt).resolve()), st.st_size, st.st_mtime_ns)
+    if key not in _SARL_CACHE:
+        _SARL_CACHE[key] = load(path)
+    return _SARL_CACHE[key]
+
+
+def _make_sarl(name: str, seed: int, kw: dict):
+    from planner.sarl import checkpoint
+    from planner.sarl.policy import SARLPlanner
+
+    shipped, lookahead, goals = SARL_PLANNERS[name]
+    path = kw.pop("sarl_checkpoint", None) or getattr(checkpoint, shipped)
+    network, meta = load_sarl(path)
+    kw.setdefault("goals", goals)
+    return SARLPlanner(network, meta, lookahead=lookahead, seed=int(seed), name=name, **kw)

@@ -7,7 +7,8 @@ from planner.types import Action, Planner, PlannerContext
 
 
 def test_names():
-    assert PLANNER_NAMES == ("mcts-rnn", "mcts-rnn-sef2", "mcts-cv", "potential-field")
+    assert PLANNER_NAMES == ("mcts-rnn", "mcts-rnn-sef2", "mcts-cv", "potential-field", "sarl", "sarl-cv",
+                             "sarl-orca-vel", "sarl-trained", "sarl-cv-trained", "sarl-cv-unicycle")
 
 
 @pytest.mark.parametrize("exc", [KeyError, ValueError])
