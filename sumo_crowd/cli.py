@@ -23,6 +23,7 @@ COMMAND_MODULES = (
     "report",
     "collect",
     "train",
+    "train_sarl",
     "evaluate_predictor",
 )
 

@@ -16,6 +16,10 @@ batch. ``checkpoint_sha256=HEX`` (optional) must equal the SHA-256 of the ``.pt`
 resumed refuses a checkpoint that changed since it started. A missing, corrupt or mismatched checkpoint
 raises :class:`UserError` (exit code 2 at the CLI). Loaded checkpoints are cached per process by path,
 size and modification time.
+
+Option ``sarl_checkpoint=PATH`` (a ``sumo-crowd train-sarl`` pair) does the same for the ``sarl*``
+planners (``sarl_checkpoint_sha256`` likewise); the others ignore it. A SARL planner that cannot be
+built (bad checkpoint, ``pyrvo`` missing for the ORCA look-ahead) is a :class:`UserError`.
 """
 
 from __future__ import annotations
@@ -29,6 +33,7 @@ from sumo_crowd.errors import UserError
 
 WORLD_PLANNERS = ("straight", "sumo-driver")
 RNN_PREFIX = "mcts-rnn"
+SARL_PREFIX = "sarl"
 _PREDICTOR_CACHE: dict = {}
 
 
@@ -73,6 +78,29 @@ def check_planner_name(name: str) -> None:
 def uses_checkpoint(name: str) -> bool:
     """Whether planner ``name`` takes a response-RNN checkpoint (the ``mcts-rnn*`` family)."""
     return name.startswith(RNN_PREFIX)
+
+
+def uses_sarl_checkpoint(name: str) -> bool:
+    """Whether planner ``name`` takes a SARL value-network checkpoint (the ``sarl*`` family)."""
+    return name.startswith(SARL_PREFIX)
+
+
+def sarl_checkpoint_sha256(path) -> str:
+    """SHA-256 of a SARL checkpoint's ``.pt`` after checking that the pair loads; UserError otherwise."""
+    from planner.predictors.checkpoint import paths
+    from planner.registry import load_sarl
+    from planner.sarl.checkpoint import file_sha256
+
+    try:
+        load_sarl(path)
+    except ValueError as exc:
+        raise UserError(f"bad SARL checkpoint: {exc}") from None
+    return file_sha256(paths(path)[0])
+
+
+def sarl_checkpoint_options(path) -> dict:
+    """Planner options choosing the SARL checkpoint ``path`` (absolute path + SHA-256, checked to load)."""
+    return {"sarl_checkpoint_sha256": sarl_checkpoint_sha256(path), "sarl_checkpoint": str(Path(path).resolve())}
 
 
 def checkpoint_sha256(path) -> str:
@@ -133,6 +161,12 @@ def make_planner(name: str, **options):
     ckpt_sha = options.pop("checkpoint_sha256", None)
     if ckpt is not None and uses_checkpoint(name) and "predictor" not in options:
         options["predictor"] = load_checkpoint_predictor(ckpt, ckpt_sha)
+    sarl_ckpt = options.pop("sarl_checkpoint", None)
+    sarl_sha = options.pop("sarl_checkpoint_sha256", None)
+    if sarl_ckpt is not None and uses_sarl_checkpoint(name):
+        if sarl_sha is not None and sarl_checkpoint_sha256(sarl_ckpt) != sarl_sha:
+            raise UserError(f"SARL checkpoint {sarl_ckpt} changed: its SHA-256 is not the recorded {sarl_sha}")
+        options["sarl_checkpoint"] = sarl_ckpt
     if name == "straight":
         from planner.baselines.straight import StraightPlanner
 
@@ -141,5 +175,10 @@ def make_planner(name: str, **options):
         return SumoDriver(**options)
     reg = _registry()
     if reg is not None and name in getattr(reg, "PLANNER_NAMES", ()):
-        return reg.make_planner(name, **options)
+        if not uses_sarl_checkpoint(name):
+            return reg.make_planner(name, **options)
+        try:
+            return reg.make_planner(name, **options)
+        except (ValueError, ImportError) as exc:
+            raise UserError(f"planner {name}: {exc}") from None
     raise UserError(f"unknown planner {name!r}; valid planners: {', '.join(planner_names())}")

@@ -79,6 +79,18 @@ class OrcaStep:
             self._sim, self._n = sim, key
         return self._sim
 
+    def solve(self, pos, vel, radii, pref, dt: float | None = None) -> np.ndarray:
+        """(M, 2) new ORCA velocities of M agents (positions, current and preferred velocities, radii) after
+        one RVO2 step of all of them together."""
+        m = len(pos)
+        sim = self._simulator(m, np.asarray(radii, dtype=float), float(self.dt if dt is None else dt))
+        for i in range(m):
+            sim.set_agent_position(i, (float(pos[i][0]), float(pos[i][1])))
+            sim.set_agent_velocity(i, (float(vel[i][0]), float(vel[i][1])))
+            sim.set_agent_pref_velocity(i, (float(pref[i][0]), float(pref[i][1])))
+        sim.do_step()
+        return np.array([sim.get_agent_velocity(i).to_tuple() for i in range(m)], dtype=float).reshape(m, 2)
+
     def velocities(self, pos, vel, radii, goals, robot_pos, robot_vel, robot_radius: float, dt: float | None = None) -> np.ndarray:
         """(N, 2) the humans' new ORCA velocities."""
         pos = np.asarray(pos, dtype=float).reshape(-1, 2)
@@ -89,18 +101,11 @@ class OrcaStep:
             return np.zeros((0, 2))
         radii = np.broadcast_to(np.asarray(radii, dtype=float), (n,))
         pref, self.goals_used = preferred_velocities(pos, goals if self.goals == "privileged" else None, vel)
-        agents_r = np.append(radii, robot_radius) if self.robot_visible else radii
-        sim = self._simulator(len(agents_r), agents_r, float(self.dt if dt is None else dt))
-        for i in range(n):
-            sim.set_agent_position(i, (pos[i, 0], pos[i, 1]))
-            sim.set_agent_velocity(i, (vel[i, 0], vel[i, 1]))
-            sim.set_agent_pref_velocity(i, (pref[i, 0], pref[i, 1]))
-        if self.robot_visible:
-            sim.set_agent_position(n, (float(robot_pos[0]), float(robot_pos[1])))
-            sim.set_agent_velocity(n, (float(robot_vel[0]), float(robot_vel[1])))
-            sim.set_agent_pref_velocity(n, (0.0, 0.0))
-        sim.do_step()
-        return np.array([sim.get_agent_velocity(i).to_tuple() for i in range(n)], dtype=float)
+        if not self.robot_visible:
+            return self.solve(pos, vel, radii, pref, dt)
+        robot = np.asarray(robot_pos, dtype=float)[None, :2]
+        return self.solve(np.concatenate([pos, robot]), np.concatenate([vel, np.asarray(robot_vel, dtype=float)[None]]),
+                          np.append(radii, robot_radius), np.concatenate([pref, np.zeros((1, 2))]), dt)[:n]
 
     def next_states(self, pos, vel, radii, goals, robot_pos, robot_vel, robot_radius: float, dt: float | None = None):
         """(next positions (N, 2), next velocities (N, 2))."""

@@ -64,13 +64,18 @@ class ValueNetwork(nn.Module):
 
     def forward(self, state: torch.Tensor, mask: torch.Tensor | None = None, return_weights: bool = False):
         b, n, _ = state.shape
-        e = self.mlp1(state)  # (B, N, H1)
-        feat = self.mlp2(e)  # (B, N, H2)
-        if mask is None:
+        if mask is None or bool(mask.all()):
+            e = self.mlp1(state)  # (B, N, H1)
+            feat = self.mlp2(e)  # (B, N, H2)
             mean = e.mean(dim=1, keepdim=True)
-        else:
+            mask = None
+        else:  # only the real rows go through the per-human layers (about half the work of a padded batch)
+            real = self.mlp1(state[mask])
+            e = state.new_zeros((b, n, real.shape[1])).masked_scatter(mask.unsqueeze(2), real)
+            f = self.mlp2(real)
+            feat = state.new_zeros((b, n, f.shape[1])).masked_scatter(mask.unsqueeze(2), f)
             m = mask.to(e.dtype).unsqueeze(2)
-            mean = (e * m).sum(dim=1, keepdim=True) / m.sum(dim=1, keepdim=True).clamp_min(1.0)
+            mean = e.sum(dim=1, keepdim=True) / m.sum(dim=1, keepdim=True).clamp_min(1.0)
         scores = self.attention(torch.cat([e, mean.expand(b, n, e.shape[2])], dim=2)).squeeze(2)  # (B, N)
         if mask is not None:
             scores = scores.masked_fill(~mask, float("-inf"))

@@ -22,7 +22,7 @@ import numpy as np
 import torch
 
 from planner.predictors.orca import ConstantVelocityStep, OrcaStep
-from planner.sarl.actions import HOLONOMIC
+from planner.sarl.actions import HOLONOMIC, SARLActions
 from planner.sarl.checkpoint import actions_of
 from planner.sarl.encoding import joint_state
 from planner.sarl.reward import RULES, step_rewards
@@ -32,10 +32,38 @@ LOOKAHEADS = ("orca", "cv")
 EMPTY_DISTANCE = 10.0
 
 
-def agent_radii(obs: Observation) -> np.ndarray:
-    size = np.asarray(obs.agent_size, dtype=float).reshape(-1, 2)
-    kind = np.asarray(obs.agent_kind).reshape(-1)
+def disc_radii(kind, size) -> np.ndarray:
+    """Agents as discs: pedestrians ``PED_RADIUS``, vehicles their circumscribed circle."""
+    size = np.asarray(size, dtype=float).reshape(-1, 2)
+    kind = np.asarray(kind).reshape(-1)
     return np.where(kind == PEDESTRIAN, PED_RADIUS, 0.5 * np.hypot(size[:, 0], size[:, 1]))
+
+
+def agent_radii(obs: Observation) -> np.ndarray:
+    return disc_radii(obs.agent_kind, obs.agent_size)
+
+
+def observed_humans(obs: Observation) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray | None]:
+    """(positions, velocities, radii, privileged goals or None) of the humans the network sees."""
+    n = obs.n_agents
+    if n == 0:
+        robot = np.asarray(obs.robot, dtype=float)
+        away = robot[:2] - np.asarray(obs.goal, dtype=float)[:2]
+        away = away / max(float(np.hypot(*away)), 1e-9)
+        return (robot[None, :2] + EMPTY_DISTANCE * away[None]), np.zeros((1, 2)), np.array([PED_RADIUS]), None
+    pos = np.nan_to_num(np.asarray(obs.agent_pos, dtype=float)).reshape(n, 2)
+    vel = np.nan_to_num(np.asarray(obs.agent_vel, dtype=float)).reshape(n, 2)
+    goals = None if obs.agent_goal is None else np.asarray(obs.agent_goal, dtype=float).reshape(n, 2)
+    return pos, vel, agent_radii(obs), goals
+
+
+def observation_state(obs: Observation, actions: SARLActions) -> np.ndarray:
+    """(N, 13) the joint state of the observation itself (what training stores: CrowdNav's ``transform``)."""
+    robot = np.asarray(obs.robot, dtype=float)
+    vel = robot[3] * np.array([np.cos(robot[2]), np.sin(robot[2])])
+    pos, hvel, radii, _ = observed_humans(obs)
+    theta = None if actions.kinematics == HOLONOMIC else robot[2:3]
+    return joint_state(robot[None, :2], vel[None], obs.goal, obs.robot_spec.radius, actions.v_pref, pos, hvel, radii, theta)[0]
 
 
 class SARLPlanner:
@@ -81,28 +109,8 @@ class SARLPlanner:
         self.rng = np.random.default_rng(seed)
         self.last_info = {}
 
-    # -- pieces shared with training -------------------------------------------------------------
-    def humans(self, obs: Observation) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray | None]:
-        """(positions, velocities, radii, privileged goals or None) of the humans the network sees."""
-        n = obs.n_agents
-        if n == 0:
-            robot = np.asarray(obs.robot, dtype=float)
-            away = robot[:2] - np.asarray(obs.goal, dtype=float)[:2]
-            away = away / max(float(np.hypot(*away)), 1e-9)
-            return (robot[None, :2] + EMPTY_DISTANCE * away[None]), np.zeros((1, 2)), np.array([PED_RADIUS]), None
-        pos = np.nan_to_num(np.asarray(obs.agent_pos, dtype=float)).reshape(n, 2)
-        vel = np.nan_to_num(np.asarray(obs.agent_vel, dtype=float)).reshape(n, 2)
-        goals = None if obs.agent_goal is None else np.asarray(obs.agent_goal, dtype=float).reshape(n, 2)
-        return pos, vel, agent_radii(obs), goals
-
     def current_state(self, obs: Observation) -> np.ndarray:
-        """(N, 13) the joint state of the observation itself (what training stores, CrowdNav's transform)."""
-        robot = np.asarray(obs.robot, dtype=float)
-        vel = robot[3] * np.array([np.cos(robot[2]), np.sin(robot[2])])
-        pos, hvel, radii, _ = self.humans(obs)
-        theta = None if self.actions.kinematics == HOLONOMIC else robot[2:3]
-        return joint_state(robot[None, :2], vel[None], obs.goal, obs.robot_spec.radius, self.actions.v_pref,
-                           pos, hvel, radii, theta)[0]
+        return observation_state(obs, self.actions)
 
     def _robot_next(self, robot: np.ndarray, dt: float):
         """Per action: (step velocity (A, 2), next position (A, 2), next heading (A,) or None)."""
@@ -134,7 +142,7 @@ class SARLPlanner:
             self.last_info = {"random_action": True, "action": i}
             return self._action(i, robot)
         robot_vel = robot[3] * np.array([np.cos(robot[2]), np.sin(robot[2])])
-        pos, vel, radii, goals = self.humans(obs)
+        pos, vel, radii, goals = observed_humans(obs)
         next_pos, next_vel = self.step_model.next_states(pos, vel, radii, goals, robot[:2], robot_vel, radius, dt)
         step_vel, r_next, heading = self._robot_next(robot, dt)
         rewards = step_rewards(self.reward_rule, robot_pos=robot[:2], robot_step_vel=step_vel, robot_next=r_next,

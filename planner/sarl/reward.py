@@ -47,6 +47,11 @@ def endpoint_gaps(robot_next, human_next, radius_sum) -> np.ndarray:
     return np.hypot(d[..., 0], d[..., 1]) - radius_sum
 
 
+def discomfort_penalty(gap: float, dt: float) -> float:
+    """The reward of a step whose closest gap is ``gap`` (no collision, goal not reached)."""
+    return (gap - DISCOMFORT_DIST) * DISCOMFORT_FACTOR * dt if gap < DISCOMFORT_DIST else 0.0
+
+
 def reward_from_gaps(gaps: np.ndarray, reached: np.ndarray, dt: float) -> np.ndarray:
     """(A,) rewards from (A, N) gaps and (A,) goal-reached flags."""
     a = len(reached)

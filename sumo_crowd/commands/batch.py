@@ -42,6 +42,9 @@ def add_batch_arguments(p: argparse.ArgumentParser, *, require_out: bool = True)
     p.add_argument("--checkpoint", metavar="CKPT",
                    help="response-RNN checkpoint for the mcts-rnn* planners (path + SHA-256 go into the manifest; "
                         "default: each highway scenario's own model with --sim highway, else the shipped one)")
+    p.add_argument("--sarl-checkpoint", metavar="CKPT",
+                   help="SARL value network (a `sumo-crowd train-sarl` pair) for the sarl* planners instead of their "
+                        "shipped one (path + SHA-256 go into the manifest)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
 
 
@@ -163,7 +166,8 @@ def config_from_args(args):
             raise UserError("--iterations must be at least 1")
         options["iterations"] = int(args.iterations)
     elif old is not None:
-        options = {k: v for k, v in old.planner_options.items() if k not in ("checkpoint", "checkpoint_sha256")}
+        options = {k: v for k, v in old.planner_options.items()
+                   if k not in ("checkpoint", "checkpoint_sha256", "sarl_checkpoint", "sarl_checkpoint_sha256")}
     ckpt = getattr(args, "checkpoint", None)
     if ckpt is not None:
         from sumo_crowd.planners import checkpoint_sha256, load_checkpoint_predictor
@@ -176,6 +180,13 @@ def config_from_args(args):
         options["checkpoint_sha256"] = old.planner_options.get("checkpoint_sha256")
     if "checkpoint" not in options:
         _note_default_checkpoints(specs, info, planners)
+    if getattr(args, "sarl_checkpoint", None) is not None:
+        from sumo_crowd.planners import sarl_checkpoint_options
+
+        options.update(sarl_checkpoint_options(args.sarl_checkpoint))  # refuses a bad pair before any episode
+    elif old is not None and "sarl_checkpoint" in old.planner_options:
+        options["sarl_checkpoint"] = old.planner_options["sarl_checkpoint"]
+        options["sarl_checkpoint_sha256"] = old.planner_options.get("sarl_checkpoint_sha256")
     sha = None
     if scenario_file:
         from sumo_crowd.fileio import file_sha256

@@ -35,6 +35,8 @@ def register(subparsers) -> None:
     p.add_argument("--checkpoint", metavar="CKPT",
                    help="response-RNN checkpoint (CKPT, CKPT.pt or CKPT.json from `sumo-crowd train`) for mcts-rnn* "
                         "(default: the scenario's model with --sim highway, else the shipped one)")
+    p.add_argument("--sarl-checkpoint", metavar="CKPT",
+                   help="SARL value network (a `sumo-crowd train-sarl` pair) for a sarl* planner instead of its shipped one")
     p.add_argument("--no-robot", action="store_true", help="run the same seed without the robot (baseline)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=run)
@@ -79,6 +81,10 @@ def planner_options(args) -> dict:
         if args.iterations <= 0:
             raise UserError(f"--iterations must be positive, got {args.iterations}")
         options["iterations"] = args.iterations
+    if getattr(args, "sarl_checkpoint", None) is not None:
+        from sumo_crowd.planners import sarl_checkpoint_options
+
+        options.update(sarl_checkpoint_options(args.sarl_checkpoint))
     return options
 
 
