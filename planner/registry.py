@@ -38,6 +38,8 @@ SARL_PLANNERS = {
     "sarl-cv-unicycle": ("TRAINED_UNICYCLE", "cv", "privileged"),
 }
 PLANNER_NAMES = ("mcts-rnn", "mcts-rnn-sef2", "mcts-cv", "potential-field", *SARL_PLANNERS)
+HOLONOMIC_PLANNERS = tuple(n for n in SARL_PLANNERS if "unicycle" not in n)
+"""The planners whose actions are holonomic (the world side leaves them out where none can be executed)."""
 _SARL_CACHE: dict = {}
 
 

@@ -68,6 +68,8 @@ class SARLTrainConfig:
     seed: int = 0
 
     def __post_init__(self):
+        if self.epsilon_decay is None:  # fixed once, so --resume with more --rl-episodes keeps the schedule
+            object.__setattr__(self, "epsilon_decay", max(1, int(0.4 * self.rl_episodes)))
         if self.kinematics not in KINEMATICS:
             raise UserError(f"kinematics must be one of {', '.join(KINEMATICS)}, got {self.kinematics!r}")
         if self.lookahead not in LOOKAHEADS:
@@ -85,7 +87,7 @@ class SARLTrainConfig:
 
     @property
     def decay(self) -> int:
-        return max(1, int(self.epsilon_decay if self.epsilon_decay is not None else 0.4 * self.rl_episodes))
+        return max(1, int(self.epsilon_decay))
 
     def epsilon(self, episode: int) -> float:
         if episode >= self.decay:
@@ -112,6 +114,7 @@ class SARLTraining:
         if config.kinematics not in kinds:
             raise UserError(f"the {self.world.name} world cannot execute {config.kinematics} actions")
         self.actions = SARLActions(config.kinematics, v_pref=float(self.spec.v_pref if hasattr(self.spec, "v_pref") else 1.0))
+        torch.manual_seed(config.seed)  # the initial weights
         self.network = ValueNetwork()
         self.target = copy.deepcopy(self.network)
         self.memory = ReplayMemory(config.capacity)
@@ -217,7 +220,6 @@ class SARLTraining:
         if len(self.memory) == 0:
             raise UserError("imitation learning produced no successful or colliding episode; give more --il-episodes")
         self.generator.manual_seed(cfg.seed)
-        torch.manual_seed(cfg.seed)
         self.trainer.set_learning_rate(cfg.il_lr)
         with self._bar(cfg.il_epochs, "IL epochs") as bar:
             for _ in range(cfg.il_epochs):

@@ -12,7 +12,10 @@ from planner.registry import PLANNER_NAMES, SARL_PLANNERS, make_planner
 from planner.sarl.reward import COLLISION_PENALTY, step_rewards
 from planner.types import Action, PlannerContext, RobotSpec
 
-pyrvo = pytest.importorskip("pyrvo")
+try:
+    import pyrvo
+except ImportError:  # fail loudly: a skipped test would hide a broken extra
+    pytest.fail("pyrvo is missing: install the extra with pip install -e '.[orca]'", pytrace=False)
 SPEC = RobotSpec.disc(0.3, 1.0, 0.25)
 
 
