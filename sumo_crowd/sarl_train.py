@@ -52,7 +52,7 @@ class SARLTrainConfig:
     il_episodes: int = 1000
     il_epochs: int = 20
     il_lr: float = 0.01
-    rl_episodes: int = 2000
+    rl_episodes: int = 2500
     rl_lr: float = 0.001
     train_batches: int = 25
     batch_size: int = 100

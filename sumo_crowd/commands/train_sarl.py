@@ -18,7 +18,7 @@ OPTIONS = {  # option -> (config field, type, help)
     "--il-episodes": ("il_episodes", non_negative_int, "imitation-learning episodes (default 1000)"),
     "--il-epochs": ("il_epochs", non_negative_int, "imitation-learning epochs over the memory (default 20)"),
     "--il-lr": ("il_lr", float, "imitation-learning SGD learning rate (default 0.01)"),
-    "--rl-episodes": ("rl_episodes", non_negative_int, "reinforcement-learning episodes (default 2000)"),
+    "--rl-episodes": ("rl_episodes", non_negative_int, "reinforcement-learning episodes (default 2500)"),
     "--rl-lr": ("rl_lr", float, "RL SGD learning rate (default 0.001)"),
     "--train-batches": ("train_batches", positive_int, "SGD batches after each RL episode (default 25)"),
     "--batch-size": ("batch_size", positive_int, "batch size (default 100)"),
