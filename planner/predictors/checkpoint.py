@@ -71,19 +71,42 @@ def _jsonable(o):
     raise TypeError(f"not JSON serialisable: {type(o).__name__}")
 
 
-def read_meta(path: str | os.PathLike) -> dict:
+def read_sidecar(path: str | os.PathLike, fmt: str = FORMAT, version: int = VERSION, error=CheckpointError,
+                 what: str = "checkpoint") -> dict:
+    """The JSON sidecar of a checkpoint pair, checked to be of format ``fmt`` and ``version``
+    (``error`` naming the file otherwise)."""
     _, js = paths(path)
     if not js.is_file():
-        raise CheckpointError(f"checkpoint sidecar {js} is missing")
+        raise error(f"{what} sidecar {js} is missing")
     try:
         meta = json.loads(js.read_text())
     except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
-        raise CheckpointError(f"checkpoint sidecar {js} is not valid JSON: {exc}") from None
-    if not isinstance(meta, dict) or meta.get("format") != FORMAT:
-        raise CheckpointError(f"{js} is not a {FORMAT} sidecar")
-    if meta.get("version") != VERSION:
-        raise CheckpointError(f"{js} has version {meta.get('version')}, this code reads version {VERSION}")
+        raise error(f"{what} sidecar {js} is not valid JSON: {exc}") from None
+    if not isinstance(meta, dict) or meta.get("format") != fmt:
+        raise error(f"{js} is not a {fmt} sidecar")
+    if meta.get("version") != version:
+        raise error(f"{js} has version {meta.get('version')}, this code reads version {version}")
     return meta
+
+
+def read_meta(path: str | os.PathLike) -> dict:
+    return read_sidecar(path)
+
+
+def load_weights(module: torch.nn.Module, pt: Path, js: Path, error=CheckpointError, what: str = "checkpoint") -> None:
+    """Load the state_dict in ``pt`` (tensors only: ``weights_only=True``) strictly into ``module``;
+    ``error`` naming the files when it cannot be read or does not fit the architecture in ``js``."""
+    try:
+        state = torch.load(pt, map_location="cpu", weights_only=True)
+    except Exception as exc:  # torch raises several kinds on garbage
+        raise error(f"{what} weights {pt} cannot be read: {exc}") from None
+    if not isinstance(state, dict):
+        raise error(f"{what} weights {pt} are not a state_dict")
+    try:
+        module.load_state_dict(state, strict=True)
+    except RuntimeError as exc:
+        first = " ".join(str(exc).strip().splitlines()[0:3])
+        raise error(f"{what} weights {pt} do not match the architecture in {js}: {first}") from None
 
 
 def load(path: str | os.PathLike) -> tuple[ResponseRNN, dict]:
@@ -99,18 +122,8 @@ def load(path: str | os.PathLike) -> tuple[ResponseRNN, dict]:
         cfg = ModelConfig.from_dict(meta["architecture"])
     except (KeyError, TypeError, ValueError) as exc:
         raise CheckpointError(f"{js}: bad architecture: {exc}") from None
-    try:
-        state = torch.load(pt, map_location="cpu", weights_only=True)
-    except Exception as exc:  # torch raises several kinds on garbage
-        raise CheckpointError(f"checkpoint weights {pt} cannot be read: {exc}") from None
-    if not isinstance(state, dict):
-        raise CheckpointError(f"checkpoint weights {pt} are not a state_dict")
     model = ResponseRNN(cfg)
-    try:
-        model.load_state_dict(state, strict=True)
-    except RuntimeError as exc:
-        first = str(exc).strip().splitlines()[0:3]
-        raise CheckpointError(f"checkpoint weights {pt} do not match the architecture in {js}: {' '.join(first)}") from None
+    load_weights(model, pt, js)
     norm = meta.get("normalisation", {})
     ts = norm.get("target_std")
     if ts is None or not math.isclose(float(ts), float(model.target_std), rel_tol=1e-5):

@@ -16,7 +16,7 @@ from pathlib import Path
 
 import torch
 
-from planner.predictors.checkpoint import paths
+from planner.predictors.checkpoint import load_weights, paths, read_sidecar
 from planner.sarl.actions import SARLActions
 from planner.sarl.network import NetworkConfig, ValueNetwork
 
@@ -68,18 +68,7 @@ def save(path, network: ValueNetwork, meta: dict) -> tuple[Path, Path]:
 
 
 def read_meta(path) -> dict:
-    _, js = paths(path)
-    if not js.is_file():
-        raise SARLCheckpointError(f"SARL checkpoint sidecar {js} is missing")
-    try:
-        meta = json.loads(js.read_text())
-    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
-        raise SARLCheckpointError(f"SARL checkpoint sidecar {js} is not valid JSON: {exc}") from None
-    if not isinstance(meta, dict) or meta.get("format") != FORMAT:
-        raise SARLCheckpointError(f"{js} is not a {FORMAT} sidecar")
-    if meta.get("version") != VERSION:
-        raise SARLCheckpointError(f"{js} has version {meta.get('version')}, this code reads version {VERSION}")
-    return meta
+    return read_sidecar(path, FORMAT, VERSION, SARLCheckpointError, "SARL checkpoint")
 
 
 def load(path) -> tuple[ValueNetwork, dict]:
@@ -96,18 +85,8 @@ def load(path) -> tuple[ValueNetwork, dict]:
         float(meta["gamma"]), float(meta["dt"]), float(meta["robot_radius"])
     except (KeyError, TypeError, ValueError) as exc:
         raise SARLCheckpointError(f"{js}: bad or missing entry: {exc}") from None
-    try:
-        state = torch.load(pt, map_location="cpu", weights_only=True)
-    except Exception as exc:  # torch raises several kinds on garbage
-        raise SARLCheckpointError(f"SARL checkpoint weights {pt} cannot be read: {exc}") from None
-    if not isinstance(state, dict):
-        raise SARLCheckpointError(f"SARL checkpoint weights {pt} are not a state_dict")
     net = ValueNetwork(cfg)
-    try:
-        net.load_state_dict(state, strict=True)
-    except RuntimeError as exc:
-        first = " ".join(str(exc).strip().splitlines()[:3])
-        raise SARLCheckpointError(f"SARL checkpoint weights {pt} do not match the architecture in {js}: {first}") from None
+    load_weights(net, pt, js, SARLCheckpointError, "SARL checkpoint")
     return net.eval(), meta
 
 
