@@ -121,6 +121,7 @@ class SARLTraining:
         self.generator = torch.Generator()
         self.trainer = Trainer(self.network, self.memory, config.batch_size, config.il_lr, self.generator)
         self.phase, self.episode, self.curve, self.seconds = "start", 0, [], 0.0
+        self._cpu_before, self._cpu0 = 0.0, time.process_time()
         self.dt = float(getattr(self.spec, "control_dt", 0.25))
         self.gamma_bar = config.gamma ** (self.dt * self.actions.v_pref)
         self.losses: list[float] = []
@@ -132,7 +133,13 @@ class SARLTraining:
                             extra={"human_radius": 0.3, "training": {
                                 "config": asdict(self.config), "world": self.world.name, "phase": self.phase,
                                 "rl_episodes_done": self.episode, "validation": validation or {},
-                                "seconds": round(self.seconds, 1), "command": self.command}})
+                                "seconds": round(self.seconds, 1), "cpu_seconds": round(self.cpu_seconds, 1),
+                                "command": self.command}})
+
+    @property
+    def cpu_seconds(self) -> float:
+        """CPU time of the run so far, over all its sessions (wall time counts a shared machine's waits)."""
+        return self._cpu_before + time.process_time() - self._cpu0
 
     def planner(self, epsilon: float) -> SARLPlanner:
         return SARLPlanner(self.network, self.meta(), lookahead=self.config.lookahead, epsilon=epsilon,
@@ -156,6 +163,7 @@ class SARLTraining:
 
     def record(self, validation: dict) -> None:
         point = {"phase": self.phase, "rl_episode": self.episode, "seconds": round(self.seconds, 1),
+                 "cpu_seconds": round(self.cpu_seconds, 1),
                  "loss": float(np.mean(self.losses)) if self.losses else math.nan,
                  "epsilon": self.config.epsilon(self.episode) if self.phase == "rl" else math.nan, **validation}
         self.curve.append(point)
@@ -182,6 +190,7 @@ class SARLTraining:
 
     def save_state(self) -> None:
         state = {"phase": self.phase, "episode": int(self.episode), "seconds": float(self.seconds),
+                 "cpu_seconds": float(self.cpu_seconds),
                  "network": self.network.state_dict(), "target": self.target.state_dict(),
                  "optimizer": self.trainer.optimizer.state_dict(), "lr": float(self.trainer.lr),
                  "memory": self.memory.state_dict(), "curve": json.dumps(self.curve)}
@@ -198,6 +207,7 @@ class SARLTraining:
             self.trainer.optimizer.load_state_dict(state["optimizer"])
             self.phase, self.episode = str(state["phase"]), int(state["episode"])
             self.seconds, self.curve = float(state["seconds"]), json.loads(state["curve"])
+            self._cpu_before, self._cpu0 = float(state.get("cpu_seconds", 0.0)), time.process_time()
         except (OSError, KeyError, RuntimeError, ValueError, TypeError) as exc:
             raise UserError(f"cannot resume from {path}: {exc}") from None
 
@@ -272,4 +282,5 @@ class SARLTraining:
         pt, js = ckpt.save(self.out / FINAL, self.network, self.meta({k: last.get(k) for k in ("success", "collision", "timeout", "reward")}))
         self.save_state()
         self.sim.close()
-        return {"pt": pt, "json": js, "curve": self.out / CURVE_PNG, "validation": last, "seconds": self.seconds}
+        return {"pt": pt, "json": js, "curve": self.out / CURVE_PNG, "validation": last, "seconds": self.seconds,
+                "cpu_seconds": self.cpu_seconds}

@@ -86,7 +86,7 @@ def run(args) -> int:
               file=sys.stderr)
         raise
     v = result["validation"]
-    print(f"wrote {result['pt']} and {result['json']} ({result['seconds']:.0f} s); last validation: "
+    print(f"wrote {result['pt']} and {result['json']} ({result['seconds']:.0f} s, {result['cpu_seconds']:.0f} s CPU); last validation: "
           f"success {v.get('success', float('nan')):.1%}, collision {v.get('collision', float('nan')):.1%}, "
           f"reward {v.get('reward', float('nan')):.3f}; curve {result['curve']}")
     return 0
