@@ -8,6 +8,12 @@ maps the CSVs onto our episode columns (``result`` -> outcome, ``path_length``, 
 goal, the three ``%_*disturbed`` shares) and prints one Markdown table (``sumo_crowd.report.tables``:
 Wilson intervals for rates, t intervals for means; path and time over successful episodes). Rows of the
 authors' CSVs are marked ``(authors)``. The authors' decision times were not logged per episode.
+
+``--authors-disturbance``: also the disturbance shares by the authors' own definition (their
+``explorer.py``), from each episode's ``trajectory.parquet``: over the frames before the last, the agents
+whose centre is within 5 m of the robot's centre, the share whose velocity changed by more than 0.25,
+0.125 and 0.0625 m/s since the previous frame (1, 0.5, 0.25 m/s^2 at 0.25 s steps). Ours
+(``sumo_crowd.metrics``) counts agents within 2 m of the robot's body, a smaller ring nearer the robot.
 """
 
 from __future__ import annotations
@@ -15,6 +21,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 
 from sumo_crowd.report.tables import fmt_ci, group_stats, to_markdown
@@ -43,11 +50,40 @@ def rows(episodes: pd.DataFrame, label: str) -> dict:
     return out
 
 
+AUTHOR_RADIUS, AUTHOR_STEP_DV = 5.0, 0.25
+
+
+def authors_disturbance(tracks: pd.DataFrame) -> tuple[float, float, float]:
+    """The authors' three disturbance shares of one episode (NaN when no agent came within 5 m)."""
+    t = tracks.sort_values(["agent_id", "step"])
+    robot = t[t["agent_id"] == "robot"][["step", "x", "y"]].rename(columns={"x": "x_r", "y": "y_r"})
+    agents = t[t["agent_id"] != "robot"].copy()
+    last = int(robot["step"].max())
+    agents["dv"] = np.hypot(agents.groupby("agent_id")["vx"].diff(), agents.groupby("agent_id")["vy"].diff())
+    agents = agents[(agents["step"] >= 1) & (agents["step"] < last)].merge(robot, on="step")
+    near = agents[np.hypot(agents["x"] - agents["x_r"], agents["y"] - agents["y_r"]) < AUTHOR_RADIUS]
+    if near.empty:
+        return (float("nan"),) * 3
+    return tuple(float((near["dv"] > AUTHOR_STEP_DV * f).mean()) for f in (1.0, 0.5, 0.25))
+
+
+def add_authors_disturbance(batch: Path, eps: pd.DataFrame) -> pd.DataFrame:
+    eps = eps.copy()
+    vals = []
+    for row in eps.itertuples():
+        tracks = pd.read_parquet(batch / "trajectories" / row.scenario / row.planner / f"seed-{row.seed}.parquet")
+        vals.append(authors_disturbance(tracks))
+    eps["disturbance_1"], eps["disturbance_0_5"], eps["disturbance_0_25"] = zip(*vals)
+    return eps
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("batches", nargs="+")
     ap.add_argument("--authors", default="sarl,sarl_cv")
     ap.add_argument("--planners", help="comma-separated planner names to show (default: all but _absent)")
+    ap.add_argument("--authors-disturbance", action="store_true",
+                    help="disturbance by the authors' definition (from the trajectories; see the module doc)")
     args = ap.parse_args()
     table = []
     keep = args.planners.split(",") if args.planners else None
@@ -56,6 +92,8 @@ def main() -> None:
         eps = eps[eps["planner"] != "_absent"]
         for name in keep or list(dict.fromkeys(eps["planner"])):
             g = eps[eps["planner"] == name]
+            if len(g) and args.authors_disturbance:
+                g = add_authors_disturbance(Path(batch), g)
             if len(g):
                 table.append(rows(g, name))
     for name in filter(None, args.authors.split(",")):
