@@ -14,6 +14,8 @@ authors' CSVs are marked ``(authors)``. The authors' decision times were not log
 whose centre is within 5 m of the robot's centre, the share whose velocity changed by more than 0.25,
 0.125 and 0.0625 m/s since the previous frame (1, 0.5, 0.25 m/s^2 at 0.25 s steps). Ours
 (``sumo_crowd.metrics``) counts agents within 2 m of the robot's body, a smaller ring nearer the robot.
+With the flag the path length is the authors' too: their log holds the states *before* each step, so
+their path leaves out the last step.
 """
 
 from __future__ import annotations
@@ -72,8 +74,10 @@ def add_authors_disturbance(batch: Path, eps: pd.DataFrame) -> pd.DataFrame:
     vals = []
     for row in eps.itertuples():
         tracks = pd.read_parquet(batch / "trajectories" / row.scenario / row.planner / f"seed-{row.seed}.parquet")
-        vals.append(authors_disturbance(tracks))
-    eps["disturbance_1"], eps["disturbance_0_5"], eps["disturbance_0_25"] = zip(*vals)
+        robot = tracks[tracks["agent_id"] == "robot"].sort_values("step")
+        steps = np.hypot(np.diff(robot["x"].to_numpy()), np.diff(robot["y"].to_numpy()))
+        vals.append((*authors_disturbance(tracks), float(steps[:-1].sum())))
+    eps["disturbance_1"], eps["disturbance_0_5"], eps["disturbance_0_25"], eps["path_length_m"] = zip(*vals)
     return eps
 
 
