@@ -14,10 +14,13 @@ outcome counts and the per-seed pairing against an unchanged batch (``--paired B
 from __future__ import annotations
 
 import argparse
+import sys
 from dataclasses import replace
 
 import numpy as np
 import pandas as pd
+
+sys.path.insert(0, str(__import__("pathlib").Path(__file__).resolve().parents[1]))  # this checkout's packages
 
 
 def push(scene):

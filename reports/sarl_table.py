@@ -21,10 +21,13 @@ their path leaves out the last step.
 from __future__ import annotations
 
 import argparse
+import sys
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
+
+sys.path.insert(0, str(__import__("pathlib").Path(__file__).resolve().parents[1]))  # this checkout's packages
 
 from sumo_crowd.report.tables import fmt_ci, group_stats, to_markdown
 
