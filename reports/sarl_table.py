@@ -27,9 +27,9 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-sys.path.insert(0, str(__import__("pathlib").Path(__file__).resolve().parents[1]))  # this checkout's packages
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # this checkout's packages
 
-from sumo_crowd.report.tables import fmt_ci, group_stats, to_markdown
+from sumo_crowd.report.tables import fmt_ci, group_stats, to_markdown  # noqa: E402
 
 AUTHORS_DIR = Path("/work/shared/reference/crowdnav-results")
 COLUMNS = (("success", "success %", 1), ("collision", "collision %", 1), ("timeout", "timeout %", 1),
