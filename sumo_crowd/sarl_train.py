@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import copy
 import csv
+import dataclasses
 import json
 import math
 import time
@@ -66,6 +67,9 @@ class SARLTrainConfig:
     val_episodes: int = 100
     gamma: float = 0.9
     seed: int = 0
+    time_limit_s: float | None = None
+    """Replaces the scenario's time limit in the RL and validation episodes (quick runs; the ORCA
+    demonstrations keep the scenario's, so they can reach the goal); None keeps it."""
 
     def __post_init__(self):
         if self.epsilon_decay is None:  # fixed once, so --resume with more --rl-episodes keeps the schedule
@@ -82,6 +86,8 @@ class SARLTrainConfig:
                 raise UserError(f"{name} must be >= 1")
         if not (0 < self.gamma <= 1 and self.il_lr > 0 and self.rl_lr > 0):
             raise UserError("gamma must be in (0, 1] and the learning rates > 0")
+        if self.time_limit_s is not None and not self.time_limit_s > 0:
+            raise UserError("time_limit_s must be positive")
         if not 0 <= self.epsilon_end <= self.epsilon_start <= 1:
             raise UserError("need 0 <= epsilon_end <= epsilon_start <= 1")
 
@@ -108,7 +114,9 @@ class SARLTraining:
 
         self.config, self.out, self.progress, self.command = config, Path(out), progress, command
         self.world = world or find_world(config.scenario)
-        self.spec = self.world.make_scenario(config.scenario)
+        self.spec = self.demo_spec = self.world.make_scenario(config.scenario)
+        if config.time_limit_s is not None:
+            self.spec = dataclasses.replace(self.spec, time_limit_s=float(config.time_limit_s))
         self.sim = self.world.make_simulator()
         kinds = tuple(getattr(self.sim, "action_kinds", ("unicycle",)))
         if config.kinematics not in kinds:
@@ -200,6 +208,9 @@ class SARLTraining:
         path = self.out / STATE_FILE
         try:
             state = torch.load(path, map_location="cpu", weights_only=True)
+        except Exception as exc:  # torch raises several kinds on garbage
+            raise UserError(f"cannot resume from {path}: it is not a readable training state ({type(exc).__name__})") from None
+        try:
             self.network.load_state_dict(state["network"])
             self.target.load_state_dict(state["target"])
             self.memory.load_state_dict(state["memory"])
@@ -223,7 +234,7 @@ class SARLTraining:
         t0 = time.perf_counter()
         with self._bar(cfg.il_episodes, "IL episodes (ORCA robot)") as bar:
             for k in range(cfg.il_episodes):
-                r = rollout(self.sim, self.spec, IL_SEEDS + k, demo, self.actions)
+                r = rollout(self.sim, self.demo_spec, IL_SEEDS + k, demo, self.actions)
                 if r.outcome in ("success", "collision"):
                     self.memory.push_episode(r.states, discounted_returns(r.rewards, self.gamma_bar))
                 bar.update(1)

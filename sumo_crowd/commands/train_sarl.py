@@ -30,6 +30,7 @@ OPTIONS = {  # option -> (config field, type, help)
     "--checkpoint-interval": ("checkpoint_interval", positive_int, "RL episodes between validations + checkpoints (default 250)"),
     "--val-episodes": ("val_episodes", non_negative_int, "validation episodes per checkpoint (default 100)"),
     "--seed": ("seed", int, "training seed (default 0)"),
+    "--time-limit": ("time_limit_s", float, "time limit of the RL and validation episodes in s, replacing the scenario's (quick runs)"),
 }
 
 

@@ -83,7 +83,7 @@ def test_rollout_counts_a_collision_with_the_penalty():
     assert all(r.outcome in ("collision", "timeout") for r in outcomes)
 
 
-TINY = ["--il-episodes", "3", "--il-epochs", "1", "--rl-episodes", "2", "--train-batches", "2", "--batch-size", "16",
+TINY = ["--time-limit", "2", "--il-episodes", "3", "--il-epochs", "1", "--rl-episodes", "2", "--train-batches", "2", "--batch-size", "16",
         "--val-episodes", "2", "--checkpoint-interval", "1", "--quiet"]
 
 
@@ -101,13 +101,14 @@ def test_train_sarl_tiny_run_resume_and_its_checkpoint_plans(tmp_path, capsys):
     assert json.loads((out / "sarl.json").read_text())["training"]["rl_episodes_done"] == 3
     assert len((out / "curve.csv").read_text().splitlines()) == 1 + 4
     # the result plans through the normal seam
-    summary = run_episode(SPEC, "sarl-cv", 2, sim=OrcaSimulator(), planner_options={"sarl_checkpoint": str(out / "sarl")}).summary
+    summary = run_episode(SPEC, "sarl-cv", 2, sim=OrcaSimulator(), max_steps=5,
+                          planner_options={"sarl_checkpoint": str(out / "sarl")}).summary
     assert summary["outcome"] in ("success", "timeout", "collision") and summary["steps"] > 0
 
 
 def test_resumed_run_repeats_the_uninterrupted_one(tmp_path):
     a, b = tmp_path / "a", tmp_path / "b"
-    args = ["--il-episodes", "2", "--il-epochs", "1", "--train-batches", "2", "--batch-size", "8", "--val-episodes", "1",
+    args = ["--time-limit", "2", "--il-episodes", "1", "--il-epochs", "1", "--train-batches", "2", "--batch-size", "8", "--val-episodes", "1",
             "--checkpoint-interval", "1", "--lookahead", "cv", "--quiet"]
     assert main(["train-sarl", "--out", str(a), "--rl-episodes", "2", *args]) == 0
     assert main(["train-sarl", "--out", str(b), "--rl-episodes", "1", *args]) == 0
@@ -131,12 +132,20 @@ def test_train_sarl_bad_input_exits_2(tmp_path, capsys, argv, message):
 
 
 def test_train_sarl_refuses_to_overwrite_and_changed_settings(tmp_path, capsys):
+    from dataclasses import asdict
+
+    from sumo_crowd.sarl_train import CONFIG_FILE, STATE_FILE, SARLTrainConfig
+
     out = tmp_path / "run"
-    assert main(["train-sarl", "--out", str(out), *TINY]) == 0
+    out.mkdir()
+    (out / CONFIG_FILE).write_text(json.dumps(asdict(SARLTrainConfig(il_epochs=1))))
+    (out / STATE_FILE).write_bytes(b"not a state")
     assert main(["train-sarl", "--out", str(out), *TINY]) == 2
     assert "--resume" in capsys.readouterr().err
     assert main(["train-sarl", "--out", str(out), "--resume", "--il-epochs", "9", "--quiet"]) == 2
     assert "il_epochs" in capsys.readouterr().err
+    assert main(["train-sarl", "--out", str(out), "--resume", "--quiet"]) == 2  # settings fine, state corrupt
+    assert "cannot resume" in capsys.readouterr().err
 
 
 def test_bad_sarl_checkpoint_is_a_user_error(tmp_path, capsys):
