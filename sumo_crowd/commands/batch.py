@@ -8,6 +8,7 @@ import re
 import sys
 from pathlib import Path
 
+from planner.predictors.precision import PRECISIONS
 from sumo_crowd.errors import UserError
 
 
@@ -45,6 +46,8 @@ def add_batch_arguments(p: argparse.ArgumentParser, *, require_out: bool = True)
     p.add_argument("--sarl-checkpoint", metavar="CKPT",
                    help="SARL value network (a `sumo-crowd train-sarl` pair) for the sarl* planners instead of their "
                         "shipped one (path + SHA-256 go into the manifest)")
+    p.add_argument("--precision", choices=PRECISIONS, default=None,
+                   help="number format of the mcts-rnn* predictor's decoder step (default auto; kept on --resume)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
 
 
@@ -182,6 +185,10 @@ def config_from_args(args):
     elif old is not None and "checkpoint" in old.planner_options:
         options["checkpoint"] = old.planner_options["checkpoint"]
         options["checkpoint_sha256"] = old.planner_options.get("checkpoint_sha256")
+    if getattr(args, "precision", None) is not None:
+        options["precision"] = args.precision
+    elif old is not None and "precision" in old.planner_options:
+        options["precision"] = old.planner_options["precision"]
     if "checkpoint" not in options:
         _note_default_checkpoints(specs, info, planners)
     if getattr(args, "sarl_checkpoint", None) is not None:

@@ -7,9 +7,11 @@ import dataclasses
 import math
 from pathlib import Path
 
+from planner.predictors.precision import PRECISIONS
 from sumo_crowd.errors import UserError
 
 BACKENDS = ("libsumo", "traci")
+
 
 
 def register(subparsers) -> None:
@@ -37,6 +39,9 @@ def register(subparsers) -> None:
                         "(default: the scenario's model with --sim highway, else the shipped one)")
     p.add_argument("--sarl-checkpoint", metavar="CKPT",
                    help="SARL value network (a `sumo-crowd train-sarl` pair) for a sarl* planner instead of its shipped one")
+    p.add_argument("--precision", choices=PRECISIONS, default=None,
+                   help="number format of the mcts-rnn* predictor's decoder step (default auto: bfloat16 where "
+                        "the CPU has native bfloat16 products, else float32)")
     p.add_argument("--no-robot", action="store_true", help="run the same seed without the robot (baseline)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=run)
@@ -85,6 +90,8 @@ def planner_options(args) -> dict:
         from sumo_crowd.planners import sarl_checkpoint_options
 
         options.update(sarl_checkpoint_options(args.sarl_checkpoint))
+    if getattr(args, "precision", None) is not None:
+        options["precision"] = args.precision
     return options
 
 

@@ -109,6 +109,17 @@ def test_registry_names_and_kinds():
             SARLPlanner(*load_sarl(PUBLISHED), **bad)
 
 
+def test_sarl_wears_no_safety_filter_and_ignores_the_mcts_presets():
+    from planner.safety_filter import SafetyFilter
+
+    for name in ("sarl-cv", "sarl-trained"):
+        plain, paper = _planner(name), _planner(name, preset="paper")
+        assert not isinstance(plain, SafetyFilter) and not isinstance(paper, SafetyFilter)
+        assert paper.name == name and len(paper.table) == len(plain.table)
+        with pytest.raises(ValueError, match="cannot wear the safety filter"):
+            make_planner(name, safety=True)
+
+
 @pytest.mark.parametrize("name", ["sarl", "sarl-cv"])
 def test_free_space_goes_at_the_goal_at_full_speed_with_one_network_call(name):
     p = _planner(name)
