@@ -208,6 +208,8 @@ def make_planner(name: str, **options):
         if sarl_sha is not None and sarl_checkpoint_sha256(sarl_ckpt) != sarl_sha:
             raise UserError(f"SARL checkpoint {sarl_ckpt} changed: its SHA-256 is not the recorded {sarl_sha}")
         options["sarl_checkpoint"] = sarl_ckpt
+    if name in WORLD_PLANNERS:
+        options.pop("preset", None)  # a configuration of the searching planners only
     if name == "straight":
         from planner.baselines.straight import StraightPlanner
 
