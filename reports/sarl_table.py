@@ -16,6 +16,9 @@ whose centre is within 5 m of the robot's centre, the share whose velocity chang
 (``sumo_crowd.metrics``) counts agents within 2 m of the robot's body, a smaller ring nearer the robot.
 With the flag the path length is the authors' too: their log holds the states *before* each step, so
 their path leaves out the last step.
+
+``--common-seeds``: only the seeds that every shown (batch, planner) row holds, e.g. to set a batch that
+was stopped early beside full ones on the same scenes (the authors' rows keep their 500 episodes).
 """
 
 from __future__ import annotations
@@ -91,18 +94,26 @@ def main() -> None:
     ap.add_argument("--planners", help="comma-separated planner names to show (default: all but _absent)")
     ap.add_argument("--authors-disturbance", action="store_true",
                     help="disturbance by the authors' definition (from the trajectories; see the module doc)")
+    ap.add_argument("--common-seeds", action="store_true", help="only the seeds every shown row holds")
     args = ap.parse_args()
     table = []
     keep = args.planners.split(",") if args.planners else None
+    groups = []
     for batch in args.batches:
         eps = pd.read_parquet(Path(batch) / "episodes.parquet")
         eps = eps[eps["planner"] != "_absent"]
         for name in keep or list(dict.fromkeys(eps["planner"])):
             g = eps[eps["planner"] == name]
-            if len(g) and args.authors_disturbance:
-                g = add_authors_disturbance(Path(batch), g)
             if len(g):
-                table.append(rows(g, name))
+                groups.append((Path(batch), name, g))
+    if args.common_seeds and groups:
+        common = set.intersection(*(set(g["seed"]) for _, _, g in groups))
+        groups = [(b, name, g[g["seed"].isin(common)]) for b, name, g in groups]
+    scenarios = {sc for _, _, g in groups for sc in g["scenario"]}
+    for batch, name, g in groups:
+        if args.authors_disturbance:
+            g = add_authors_disturbance(batch, g)
+        table.append(rows(g, f"{name} ({g['scenario'].iloc[0]})" if len(scenarios) > 1 else name))
     for name in filter(None, args.authors.split(",")):
         table.append(rows(authors_episodes(name), f"{name} (authors)"))
     print(to_markdown(pd.DataFrame(table)))

@@ -10,7 +10,9 @@ The robot is a disc (``obs.robot_spec.radius``); its velocity is ``speed * (cos 
 of ``obs.robot``. Humans are the observed agents, as discs: pedestrians ``PED_RADIUS``, vehicles their
 circumscribed circle. A scene with no agent in sensing range gets one virtual static human
 ``EMPTY_DISTANCE`` m behind the robot (the network needs at least one). Within the robot's radius of the
-goal the planner stops (CrowdNav's ``reach_destination``).
+goal the planner stops (CrowdNav's ``reach_destination``), or within the world's goal tolerance where that
+is smaller (a SUMO car's circumscribed radius, 1.17 m, is larger than SUMO's 0.5 m tolerance: stopping at
+the radius would stop it short of the goal for good).
 
 ``action_kind`` is the checkpoint's kinematics: holonomic actions are ``Action.holonomic(vx, vy)``;
 unicycle actions ``(speed, turn)`` become ``Action(accel=speed - current speed, yaw=turn)``.
@@ -134,7 +136,7 @@ class SARLPlanner:
         spec = obs.robot_spec
         dt = float(spec.dt)
         radius = float(spec.radius)
-        if np.hypot(*(robot[:2] - goal)) < radius:
+        if np.hypot(*(robot[:2] - goal)) < min(radius, float(self.context.goal_tolerance)):
             self.last_info = {"stopped_at_goal": True}
             return self._action(0, robot)
         if self.epsilon > 0.0 and self.rng.random() < self.epsilon:

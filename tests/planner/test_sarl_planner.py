@@ -153,6 +153,18 @@ def test_does_not_walk_into_a_human_and_stops_at_the_goal():
     assert a.velocity == (0.0, 0.0) and p.last_info == {"stopped_at_goal": True}
 
 
+def test_a_car_sized_robot_does_not_stop_short_of_a_smaller_goal_tolerance():
+    # SUMO: a 2 x 1.2 m car (circumscribed radius 1.17 m) with a 0.5 m goal tolerance; 0.9 m from the goal
+    # it is inside its radius but not at the goal: stopping there would time out
+    car = RobotSpec(length=2.0, width=1.2, v_max=2.0, dt=0.2)
+    p = make_planner("sarl-cv")
+    p.reset(PlannerContext(goal=np.array([7.0, 0.0]), robot_spec=car, goal_tolerance=0.5), seed=0)
+    a = p.plan(make_obs([(0.0, 5.0, 0.0, 0.0)], robot=(6.1, 0.0, 0.0, 0.5), goal=(7.0, 0.0), spec=car))
+    assert "stopped_at_goal" not in p.last_info and a.velocity[0] > 0.0
+    a = p.plan(make_obs([(0.0, 5.0, 0.0, 0.0)], robot=(6.6, 0.0, 0.0, 0.5), goal=(7.0, 0.0), spec=car))
+    assert p.last_info == {"stopped_at_goal": True} and a.velocity == (0.0, 0.0)
+
+
 def test_empty_scene_gets_a_virtual_human_behind():
     p = _planner("sarl-cv")
     a = p.plan(make_obs([], robot=(0.0, 0.0, 0.0, 0.0), goal=(0.0, 7.0), spec=SPEC))
