@@ -1,15 +1,24 @@
-"""Time one batched decoder step of the response-RNN predictor for K nodes x N agents, per precision,
-beside the bare 2-layer ``nn.LSTM`` call on the same batch and the matrix-product peak of this CPU.
+"""Time one batched decoder step of the response-RNN predictor for K nodes x N agents, per shipped model
+and precision, beside the bare 2-layer ``nn.LSTM`` call on the same batch and the matrix-product peak of
+this CPU.
 
-    python benchmarks/predictor_step.py [--repeats 200] [--threads 1] [--precisions float32,bfloat16]
+    PYTHONPATH=. python benchmarks/predictor_step.py [--data mixed,vci_sumo] [--repeats 200] [--threads 1]
+        [--precisions float32,bfloat16]
 
-Per cell and precision: ``step_ms`` (one ``RNNPredictor.step``, chained on its own output as a rollout
-does), ``cycle_ms`` (``pool.read`` of K random nodes + step + ``pool.write`` of K new nodes: what the tree
-pays per batch), ``raw_ms`` (the bare float32 ``nn.LSTM`` decoder call, the old hot path's core) and
-``gflops`` (the step's multiply-adds / step time). ``peak``: a 480x128x256 matrix product (one fused
-gate product at K=40, N=12) in float32 and bfloat16. Times are medians over interleaved repeats, so the
-ratios are within one run. bfloat16 is skipped where this CPU has no native bfloat16 products (say
-``--precisions bfloat16`` to time it anyway). Final line: ``RESULT {json}``.
+``--data``: the shipped dt1 models to time (``load_default(1, data)``), by default the issue-3 planner
+model (``mixed``: relative robot position only) and the issue-10 one (``vci_sumo``: robot velocity and
+close-range inputs, agent heading frames), interleaved in one run. Per cell, model and precision (keys
+``<what>_<data>`` with ``_bf16`` appended for bfloat16): ``step_ms`` (one ``RNNPredictor.step``, chained
+on its own output as a rollout does; ``step_cpu_ms``: the same step's thread CPU time, which a loaded
+machine's preemptions do not inflate), ``cycle_ms`` (``pool.read`` of K random nodes + step + ``pool.write``
+of K new nodes: what the tree pays per batch), ``gflops`` (the step's multiply-adds / step time),
+``step_vs_raw`` (over ``raw_ms``, the bare float32 ``nn.LSTM`` decoder call, the old hot path's core), and
+for every model after the first ``step_ratio_<data>`` / ``step_cpu_ratio_<data>`` (its step's wall / CPU
+time over the first model's).
+``peak``: a 480x128x256 matrix product (one fused gate product at K=40, N=12) in float32 and bfloat16.
+Times are medians over interleaved repeats, so the ratios are within one run. bfloat16 is skipped where
+this CPU has no native bfloat16 products (say ``--precisions bfloat16`` to time it anyway). Final line:
+``RESULT {json}``.
 """
 
 from __future__ import annotations
@@ -28,11 +37,11 @@ from planner.predictors.response_rnn import ModelConfig, ResponseRNN
 from planner.predictors.rnn_predictor import RNNPredictor
 
 
-def build_model() -> tuple[ResponseRNN, str]:
+def build_model(data: str) -> tuple[ResponseRNN, str]:
     try:
         from planner.predictors.defaults import load_default
 
-        return load_default(1).model, "shipped checkpoint (load_default(1))"
+        return load_default(1, data).model, f"shipped checkpoint (load_default(1, {data!r}))"
     except Exception as e:  # noqa: BLE001 - no shipped checkpoint: same architecture, random weights
         torch.manual_seed(0)
         return ResponseRNN(ModelConfig(lookahead=1)), f"FRESHLY INITIALISED RNN ({e})"
@@ -71,12 +80,17 @@ def main() -> None:
     ap.add_argument("--precisions", default=None, help="comma-separated; default float32 (+ bfloat16 where native)")
     ap.add_argument("--ks", default="1,10,40,160")
     ap.add_argument("--ns", default="2,6,12")
+    ap.add_argument("--data", default="mixed,vci_sumo", help="comma-separated shipped sets (their dt1 models)")
     args = ap.parse_args()
     torch.set_num_threads(args.threads)
     precisions = args.precisions.split(",") if args.precisions else ["float32"] + (["bfloat16"] if bf16_native() else [])
-    model, source = build_model()
-    preds = {p: RNNPredictor(model, precision=p) for p in precisions}
-    cfg = model.config
+    sets = args.data.split(",")
+    models = {d: build_model(d) for d in sets}
+    source = {d: src for d, (_, src) in models.items()}
+    preds = {(d, p): RNNPredictor(models[d][0], precision=p) for d in sets for p in precisions}
+    model = models[sets[0]][0]
+    cfg = model.config  # every shipped model has the same LSTM shape (asserted below)
+    assert all(m.config.hidden == cfg.hidden and m.config.layers == cfg.layers for m, _ in models.values())
     rng = np.random.default_rng(0)
     load0 = os.getloadavg()[0]
     rows = []
@@ -106,8 +120,9 @@ def main() -> None:
             lstm = model.decoder
             x = torch.randn(1, k * n, cfg.embed)
             h, c = torch.randn(cfg.layers, k * n, cfg.hidden), torch.randn(cfg.layers, k * n, cfg.hidden)
-            times = {p: ([], []) for p in preds}
+            times = {p: ([], [], []) for p in preds}
             raw_t = []
+            order, shuffle = list(cells), np.random.default_rng(k * 1000 + n)
             with torch.inference_mode():
                 for _ in range(10):
                     lstm(x, (h, c))
@@ -116,25 +131,36 @@ def main() -> None:
                         box["s"] = pool.read(np.arange(1, k + 1))
                         chained()
                 for _ in range(args.repeats):
-                    for p, (chained, cycle, box, pool) in cells.items():
-                        t0 = time.perf_counter()
+                    # a new order each repeat: a fixed order can alias with the scheduler's time slices
+                    # on a loaded machine (parking its preemptions in one cell's wall time), and makes
+                    # each predictor pay for the caches its predecessor left
+                    for i in shuffle.permutation(len(order)):
+                        p = order[i]
+                        chained, cycle, box, pool = cells[p]
+                        t0, c0 = time.perf_counter(), time.thread_time()
                         chained()
-                        t1 = time.perf_counter()
+                        c1, t1 = time.thread_time(), time.perf_counter()
                         cycle()
                         t2 = time.perf_counter()
                         box["s"] = pool.read(np.arange(1, k + 1))  # fresh states: no drift over repeats
                         times[p][0].append(t1 - t0)
                         times[p][1].append(t2 - t1)
+                        times[p][2].append(c1 - c0)
                     t0 = time.perf_counter()
                     lstm(x, (h, c))
                     raw_t.append(time.perf_counter() - t0)
             raw = statistics.median(raw_t) * 1e3
             row = {"K": k, "N": n, "raw_ms": round(raw, 4)}
-            for p in preds:
-                s, cy = (statistics.median(t) * 1e3 for t in times[p])
-                tag = "" if p == "float32" else "_bf16"
-                row.update({f"step_ms{tag}": round(s, 4), f"cycle_ms{tag}": round(cy, 4),
-                            f"gflops{tag}": round(step_flops(cfg, k * n) / s / 1e6, 1), f"step_vs_raw{tag}": round(s / raw, 3)})
+            step = {}
+            for (d, p), pred in preds.items():
+                s, cy, cpu = step[d, p] = tuple(statistics.median(t) * 1e3 for t in times[d, p])
+                tag = f"_{d}" + ("" if p == "float32" else "_bf16")
+                row.update({f"step_ms{tag}": round(s, 4), f"step_cpu_ms{tag}": round(cpu, 4), f"cycle_ms{tag}": round(cy, 4),
+                            f"gflops{tag}": round(step_flops(pred.config, k * n) / s / 1e6, 1),
+                            f"step_vs_raw{tag}": round(s / raw, 3)})
+                if d != sets[0]:
+                    row[f"step_ratio{tag}"] = round(s / step[sets[0], p][0], 3)
+                    row[f"step_cpu_ratio{tag}"] = round(cpu / step[sets[0], p][2], 3)
             rows.append(row)
             print("  ".join(f"{key} {val}" for key, val in row.items()))
     peak = {}
@@ -143,7 +169,7 @@ def main() -> None:
         peak[name] = {"ms": round(ms, 4), "gflops": round(gf, 1)}
     load1 = os.getloadavg()[0]
     print(f"matmul 480x128x256 peak: {peak}; model {source}; threads {torch.get_num_threads()}; load {load0:.2f}->{load1:.2f}")
-    print("RESULT " + json.dumps({"threads": torch.get_num_threads(), "precisions": precisions, "model": source,
+    print("RESULT " + json.dumps({"threads": torch.get_num_threads(), "precisions": precisions, "models": source,
                                   "peak_480x128x256": peak, "load_avg_1min": [round(load0, 2), round(load1, 2)], "rows": rows}))
 
 
