@@ -4,6 +4,20 @@
 ``mcts-cv``: the same MCTS with the constant-velocity predictor; ``potential-field``: the reactive
 baseline. The RNN is loaded lazily (``planner.predictors.defaults.load_default(lookahead=1)``).
 
+SARL (:mod:`planner.sarl`), holonomic unless said otherwise:
+
+==================  =========================================================================================
+``sarl``            the authors' published weights, ORCA look-ahead with the humans' PRIVILEGED true goals
+``sarl-cv``         the published weights, constant-velocity look-ahead (any world)
+``sarl-orca-vel``   the published weights, ORCA look-ahead without goals (each human prefers its velocity)
+``sarl-trained``    our ``sumo-crowd train-sarl`` network (shipped), ORCA look-ahead, privileged goals
+``sarl-cv-trained`` our network, constant-velocity look-ahead
+``sarl-cv-unicycle`` our unicycle network (CrowdNav's unicycle action set), constant-velocity look-ahead
+==================  =========================================================================================
+
+Option ``sarl_checkpoint=PATH`` (a ``train-sarl`` checkpoint pair) replaces the weights of any ``sarl*``
+planner; its kinematics come from the checkpoint.
+
 The ``mcts-rnn*`` planners default to ``torch_threads=1``: building one calls
 ``torch.set_num_threads(1)``, which is PROCESS-GLOBAL (pass ``torch_threads=None`` to leave torch's
 setting alone, or another count). One batched RNN step per iteration is too small to gain from more
@@ -14,7 +28,19 @@ from __future__ import annotations
 
 from planner.types import Planner
 
-PLANNER_NAMES = ("mcts-rnn", "mcts-rnn-sef2", "mcts-cv", "potential-field")
+SARL_PLANNERS = {
+    # name: (shipped checkpoint, look-ahead, goal source of the ORCA look-ahead)
+    "sarl": ("PUBLISHED", "orca", "privileged"),
+    "sarl-cv": ("PUBLISHED", "cv", "privileged"),
+    "sarl-orca-vel": ("PUBLISHED", "orca", "velocity"),
+    "sarl-trained": ("TRAINED_HOLONOMIC", "orca", "privileged"),
+    "sarl-cv-trained": ("TRAINED_HOLONOMIC", "cv", "privileged"),
+    "sarl-cv-unicycle": ("TRAINED_UNICYCLE", "cv", "privileged"),
+}
+PLANNER_NAMES = ("mcts-rnn", "mcts-rnn-sef2", "mcts-cv", "potential-field", *SARL_PLANNERS)
+HOLONOMIC_PLANNERS = tuple(n for n in SARL_PLANNERS if "unicycle" not in n)
+"""The planners whose actions are holonomic (the world side leaves them out where none can be executed)."""
+_SARL_CACHE: dict = {}
 
 PRESETS: dict[str, dict] = {
     "default": {},
@@ -23,9 +49,14 @@ PRESETS: dict[str, dict] = {
     "paper": dict(actions="paper", normalise=False, widen=None, goal_norm=False, prior=False, ics=False,
                   choose_share=None, safety=False),
 }
-SAFETY_DEFAULT = {"mcts-rnn": True, "mcts-rnn-sef2": True, "mcts-cv": True, "potential-field": False}
+SAFETY_DEFAULT = {"mcts-rnn": True, "mcts-rnn-sef2": True, "mcts-cv": True, "potential-field": False,
+                  **{n: False for n in SARL_PLANNERS}}
 """Whether a planner wears :class:`planner.safety_filter.SafetyFilter` unless ``safety=`` says otherwise
-(the potential field stays the paper's reactive baseline)."""
+(the potential field stays the paper's reactive baseline). SARL never does: the filter substitutes actions
+of the world's unicycle (acceleration) set, while SARL plans over its own velocity set (holonomic, or
+CrowdNav's unicycle speeds and turns), so ``safety=True`` on a SARL planner is refused."""
+PRESET_PLANNERS = ("mcts-rnn", "mcts-rnn-sef2", "mcts-cv")
+"""The planners a preset configures (the others are built as they are under any preset)."""
 
 
 class UnknownPlannerError(KeyError, ValueError):
@@ -58,12 +89,14 @@ def make_planner(name: str, *, budget_ms: float | None = None, iterations: int |
         raise UnknownPlannerError(f"unknown planner {name!r}; valid planners: {', '.join(PLANNER_NAMES)}")
     if preset not in PRESETS:
         raise ValueError(f"unknown preset {preset!r}; valid presets: {', '.join(PRESETS)}")
-    wanted = dict(PRESETS[preset]) if name != "potential-field" else {}
+    wanted = dict(PRESETS[preset]) if name in PRESET_PLANNERS else {}
     wanted.update(kw)
     kw = wanted
     preset_safety = kw.pop("safety", None)
     if safety is None:
         safety = SAFETY_DEFAULT[name] if preset_safety is None else preset_safety
+    if safety and name in SARL_PLANNERS:
+        raise ValueError(f"{name} cannot wear the safety filter (it plans over SARL's own velocity actions)")
     planner = _build(name, budget_ms, iterations, seed, kw)
     if safety:
         from planner.safety_filter import SafetyFilter
@@ -77,6 +110,8 @@ def _build(name, budget_ms, iterations, seed, kw) -> Planner:
         from planner.baselines.potential_field import PotentialFieldPlanner
 
         return PotentialFieldPlanner(**kw)
+    if name in SARL_PLANNERS:
+        return _make_sarl(name, seed, kw)
 
     from planner.mcts_planner import MCTSPlanner
 
@@ -94,3 +129,34 @@ def _build(name, budget_ms, iterations, seed, kw) -> Planner:
     sef = "sef2" if name == "mcts-rnn-sef2" else "sef1"
     kw.setdefault("torch_threads", 1)
     return MCTSPlanner(predictor, _mcts_config(budget_ms, iterations, seed, sef, kw), name=name)
+
+
+def load_sarl(path):
+    """(network, sidecar) of a SARL checkpoint pair, cached per process by path, size and mtime
+    (``SARLCheckpointError``, a ValueError, on any problem)."""
+    import os
+    from pathlib import Path
+
+    from planner.predictors.checkpoint import paths
+    from planner.sarl.checkpoint import SARLCheckpointError, load
+
+    pt, _ = paths(path)
+    try:
+        st = os.stat(pt)
+    except OSError:
+        raise SARLCheckpointError(f"SARL checkpoint weights {pt} are missing") from None
+    key = (str(Path(pt).resolve()), st.st_size, st.st_mtime_ns)
+    if key not in _SARL_CACHE:
+        _SARL_CACHE[key] = load(path)
+    return _SARL_CACHE[key]
+
+
+def _make_sarl(name: str, seed: int, kw: dict):
+    from planner.sarl import checkpoint
+    from planner.sarl.policy import SARLPlanner
+
+    shipped, lookahead, goals = SARL_PLANNERS[name]
+    path = kw.pop("sarl_checkpoint", None) or getattr(checkpoint, shipped)
+    network, meta = load_sarl(path)
+    kw.setdefault("goals", goals)
+    return SARLPlanner(network, meta, lookahead=lookahead, seed=int(seed), name=name, **kw)

@@ -21,6 +21,10 @@ size, modification time and precision.
 Option ``precision`` (``"auto"`` | ``"float32"`` | ``"bfloat16"``): the number format of the response
 RNN's decoder step for the ``mcts-rnn*`` planners (default ``"auto"``: bfloat16 where the CPU multiplies
 it natively, see ``planner.predictors.precision``); the other planners ignore it.
+
+Option ``sarl_checkpoint=PATH`` (a ``sumo-crowd train-sarl`` pair) does for the ``sarl*`` planners
+what ``checkpoint`` does for ``mcts-rnn*`` (``sarl_checkpoint_sha256`` likewise); the others ignore it. A SARL planner that cannot be
+built (bad checkpoint, ``pyrvo`` missing for the ORCA look-ahead) is a :class:`UserError`.
 """
 
 from __future__ import annotations
@@ -36,6 +40,7 @@ WORLD_PLANNERS = ("straight", "straight-holonomic", "sumo-driver")
 HOLONOMIC_PLANNERS = ("straight-holonomic",)
 """Planners whose actions are holonomic (``planner.registry`` may list its own as HOLONOMIC_PLANNERS)."""
 RNN_PREFIX = "mcts-rnn"
+SARL_PREFIX = "sarl"
 _PREDICTOR_CACHE: dict = {}
 
 
@@ -87,6 +92,29 @@ def check_planner_name(name: str) -> None:
 def uses_checkpoint(name: str) -> bool:
     """Whether planner ``name`` takes a response-RNN checkpoint (the ``mcts-rnn*`` family)."""
     return name.startswith(RNN_PREFIX)
+
+
+def uses_sarl_checkpoint(name: str) -> bool:
+    """Whether planner ``name`` takes a SARL value-network checkpoint (the ``sarl*`` family)."""
+    return name.startswith(SARL_PREFIX)
+
+
+def sarl_checkpoint_sha256(path) -> str:
+    """SHA-256 of a SARL checkpoint's ``.pt`` after checking that the pair loads; UserError otherwise."""
+    from planner.predictors.checkpoint import paths
+    from planner.registry import load_sarl
+    from planner.sarl.checkpoint import file_sha256
+
+    try:
+        load_sarl(path)
+    except ValueError as exc:
+        raise UserError(f"bad SARL checkpoint: {exc}") from None
+    return file_sha256(paths(path)[0])
+
+
+def sarl_checkpoint_options(path) -> dict:
+    """Planner options choosing the SARL checkpoint ``path`` (absolute path + SHA-256, checked to load)."""
+    return {"sarl_checkpoint_sha256": sarl_checkpoint_sha256(path), "sarl_checkpoint": str(Path(path).resolve())}
 
 
 def checkpoint_sha256(path) -> str:
@@ -174,7 +202,13 @@ def make_planner(name: str, **options):
             options["predictor"] = load_default(1, precision=precision)
         elif hasattr(given, "with_precision"):
             options["predictor"] = given.with_precision(precision)
-    if name in ("straight", "sumo-driver"):
+    sarl_ckpt = options.pop("sarl_checkpoint", None)
+    sarl_sha = options.pop("sarl_checkpoint_sha256", None)
+    if sarl_ckpt is not None and uses_sarl_checkpoint(name):
+        if sarl_sha is not None and sarl_checkpoint_sha256(sarl_ckpt) != sarl_sha:
+            raise UserError(f"SARL checkpoint {sarl_ckpt} changed: its SHA-256 is not the recorded {sarl_sha}")
+        options["sarl_checkpoint"] = sarl_ckpt
+    if name in WORLD_PLANNERS:
         options.pop("preset", None)  # a configuration of the searching planners only
     if name == "straight":
         from planner.baselines.straight import StraightPlanner
@@ -188,5 +222,10 @@ def make_planner(name: str, **options):
         return SumoDriver(**options)
     reg = _registry()
     if reg is not None and name in getattr(reg, "PLANNER_NAMES", ()):
-        return reg.make_planner(name, **options)
+        if not uses_sarl_checkpoint(name):
+            return reg.make_planner(name, **options)
+        try:
+            return reg.make_planner(name, **options)
+        except (ValueError, ImportError) as exc:
+            raise UserError(f"planner {name}: {exc}") from None
     raise UserError(f"unknown planner {name!r}; valid planners: {', '.join(planner_names())}")

@@ -40,6 +40,8 @@ def register(subparsers) -> None:
     p.add_argument("--checkpoint", metavar="CKPT",
                    help="response-RNN checkpoint (CKPT, CKPT.pt or CKPT.json from `sumo-crowd train`) for mcts-rnn* "
                         "(default: the scenario's model with --sim highway, else the shipped one)")
+    p.add_argument("--sarl-checkpoint", metavar="CKPT",
+                   help="SARL value network (a `sumo-crowd train-sarl` pair) for a sarl* planner instead of its shipped one")
     p.add_argument("--precision", choices=PRECISIONS, default=None,
                    help="number format of the mcts-rnn* predictor's decoder step (default auto: bfloat16 where "
                         "the CPU has native bfloat16 products, else float32)")
@@ -90,6 +92,10 @@ def planner_options(args) -> dict:
         if args.iterations <= 0:
             raise UserError(f"--iterations must be positive, got {args.iterations}")
         options["iterations"] = args.iterations
+    if getattr(args, "sarl_checkpoint", None) is not None:
+        from sumo_crowd.planners import sarl_checkpoint_options
+
+        options.update(sarl_checkpoint_options(args.sarl_checkpoint))
     if getattr(args, "precision", None) is not None:
         options["precision"] = args.precision
     if getattr(args, "preset", None) not in (None, "default"):
