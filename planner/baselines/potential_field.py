@@ -5,7 +5,11 @@ Force on the robot at R:
 * attraction ``k_att * (G - R) / |G - R|`` (unit pull toward the goal);
 * repulsion from every agent whose footprint gap g (robot rectangle vs agent discs, as in
   :mod:`planner.cost`) is below ``influence``: ``k_rep * (1/g - 1/influence) / g^2`` along the direction
-  from the agent to the robot (gap floored at ``min_gap``).
+  from the agent to the robot (gap floored at ``min_gap``);
+* with a drivable map in the observation (and ``use_map``): repulsion from the edge of the drivable
+  area, ``k_road * (1/c - 1/road_influence) / c^2`` along the map's clearance gradient (inwards) at the
+  point of the robot's outline closest to the edge, whose clearance c (m) is below ``road_influence``
+  (floored at ``min_gap``: off the map it pushes back at full strength).
 
 The force's direction is the desired heading; the desired speed is ``v_max`` scaled down when the
 robot faces away from it, when an agent is close (``g / slow_gap``) and near the goal (so it can stop
@@ -33,6 +37,9 @@ class PotentialFieldPlanner:
         min_gap: float = 0.05,
         slow_gap: float = 1.0,
         min_speed: float = 0.0,
+        use_map: bool = True,
+        k_road: float = 0.5,
+        road_influence: float = 1.0,
         **_ignored,
     ):
         # budget_ms / iterations / seed are meaningless here and accepted for a uniform interface
@@ -41,6 +48,9 @@ class PotentialFieldPlanner:
         self.k_att, self.k_rep = float(k_att), float(k_rep)
         self.influence, self.min_gap, self.slow_gap = float(influence), float(min_gap), float(slow_gap)
         self.min_speed = float(min_speed)
+        if road_influence <= 0:
+            raise ValueError("road_influence must be > 0")
+        self.use_map, self.k_road, self.road_influence = bool(use_map), float(k_road), float(road_influence)
         self.context = PlannerContext(goal=np.zeros(2))
         self.last_info: dict = {}
 
@@ -54,6 +64,8 @@ class PotentialFieldPlanner:
         to_goal = np.asarray(obs.goal, dtype=float)[:2] - robot[:2]
         dist = float(np.hypot(*to_goal))
         f = self.k_att * to_goal / max(dist, 1e-9)
+        if self.use_map and obs.map is not None:
+            f = f + self.road_force(obs.map, robot, obs.robot_spec)
         n = obs.n_agents
         if n == 0:
             return f, np.inf
@@ -68,6 +80,20 @@ class PotentialFieldPlanner:
             mag = self.k_rep * (1.0 / g - 1.0 / self.influence) / g**2
             f = f + (mag[:, None] * away).sum(axis=0)
         return f, float(gaps.min())
+
+    def road_force(self, drivable, robot: np.ndarray, spec) -> np.ndarray:
+        """Repulsion (2,) from the edge of the drivable map (zero farther than ``road_influence``)."""
+        pts = drivable.footprint_points(robot[None], spec)[0]
+        c = drivable.clearance_at(pts)
+        i = int(np.argmin(c))
+        if c[i] >= self.road_influence:
+            return np.zeros(2)
+        g = drivable.gradient_at(pts[i])
+        norm = float(np.hypot(*g))
+        if norm < 1e-9:
+            return np.zeros(2)
+        d = max(float(c[i]), self.min_gap)
+        return self.k_road * (1.0 / d - 1.0 / self.road_influence) / d**2 * (g / norm)
 
     def plan(self, obs: Observation) -> Action:
         ctx = self.context

@@ -9,7 +9,9 @@ One iteration:
    expanded (terminal or at the depth limit; its stored reward is backed up again, as plain UCT does).
 2. **expand** each selected node with a random untried valid action, the robot moved by
    :func:`unicycle_step`, and ONE batched ``predictor.step`` for all K new nodes;
-3. **evaluate** each new node with SEF1/SEF2 (:mod:`planner.cost`), no rollouts;
+3. **evaluate** each new node with SEF1/SEF2 (:mod:`planner.cost`), no rollouts; with a drivable map in
+   the observation (and ``use_map``) also its terms (:mod:`planner.map_cost`): off-road nodes score 0
+   and end their branch, as overlaps do;
 4. **back up** the rewards along the paths (one scatter-add).
 
 Vectorised selection: the K descents are done level by level. At a node reached by m descents the
@@ -36,6 +38,7 @@ import numpy as np
 
 from planner.cost import SEFS, AgentDiscs, CostWeights, RewardScale, evaluate
 from planner.kinematics import unicycle_step
+from planner.map_cost import MapWeights, RoadCost
 from planner.mcts.tree import Tree
 from planner.types import ActionSet, Gaussians, Observation, Predictor, RobotSpec
 
@@ -64,6 +67,9 @@ class SearchConfig:
     """Progressive widening (a, b): a node with n visits gets at most ceil(a * n^b) children; None: plain UCT."""
     goal_norm: bool = True
     """Divide the goal weight by max(2 |R0 - G|, 1) so the goal term is ~1 per metre of progress."""
+    use_map: bool = True
+    """Use the observation's drivable map (planner/map_cost.py) when it has one; False: the paper's cost."""
+    map_weights: MapWeights = field(default_factory=MapWeights)
 
     def __post_init__(self):
         if self.sef not in SEFS:
@@ -200,6 +206,7 @@ class _Run:
     discs: AgentDiscs
     weights: CostWeights
     scale: RewardScale
+    road: RoadCost | None = None  # drivable map terms (planner/map_cost.py); None: no map / map off
     predictor_s: float = 0.0
     setup_s: float = 0.0
 
@@ -273,6 +280,7 @@ class MCTS:
             discs=AgentDiscs.from_agents(obs.agent_kind, obs.agent_size, obs.agent_heading),
             weights=weights,
             scale=RewardScale.from_root(robot0, goal, self.spec, self.action_set, cfg.max_depth, weights),
+            road=RoadCost(obs.map, self.spec, robot0, cfg.map_weights) if cfg.use_map and obs.map is not None else None,
             setup_s=time.perf_counter() - t_setup,
         )
         return tree
@@ -385,10 +393,14 @@ class MCTS:
             nxt, goal, g, tree.agent_mu[parents], tree.agent_vel[parents], run.discs, self.spec, run.weights, cfg.sef,
             depth,
         )
-        reward = run.scale.reward(ev.cost, depth)
-        reward[ev.overlap] = 0.0
+        cost, blocked = ev.cost, ev.overlap
+        if run.road is not None:  # --- drivable map (planner/map_cost.py): off-road scores like an overlap ---
+            terms = run.road.terms(nxt)
+            cost, blocked = cost + terms.cost, blocked | terms.offroad
+        reward = run.scale.reward(cost, depth)
+        reward[blocked] = 0.0
         at_goal = np.hypot(nxt[:, 0] - goal[0], nxt[:, 1] - goal[1]) <= run.goal_tolerance
-        terminal = ev.overlap | at_goal
+        terminal = blocked | at_goal
         tree.robot[ids] = nxt
         tree.agent_mu[ids] = g.mu
         tree.agent_sigma[ids] = g.sigma
