@@ -36,6 +36,8 @@ def register(subparsers) -> None:
                    help="response-RNN checkpoint (CKPT, CKPT.pt or CKPT.json from `sumo-crowd train`) for mcts-rnn* "
                         "(default: the scenario's model with --sim highway, else the shipped one)")
     p.add_argument("--no-robot", action="store_true", help="run the same seed without the robot (baseline)")
+    p.add_argument("--no-map", action="store_true",
+                   help="the planner ignores the drivable map (the paper's cost; offroad_share is still measured)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=run)
 
@@ -79,6 +81,8 @@ def planner_options(args) -> dict:
         if args.iterations <= 0:
             raise UserError(f"--iterations must be positive, got {args.iterations}")
         options["iterations"] = args.iterations
+    if getattr(args, "no_map", False):
+        options["use_map"] = False
     return options
 
 
@@ -91,6 +95,8 @@ def format_result(summary: dict, out: Path) -> str:
     parts.append(f"path {s['path_length_m']:.1f} m")
     if math.isfinite(s["min_distance_m"]):
         parts.append(f"min distance {s['min_distance_m']:.2f} m")
+    if math.isfinite(s.get("offroad_share", math.nan)):
+        parts.append(f"off-road {100 * s['offroad_share']:.0f}% of steps")
     if s["message"]:
         parts.append(s["message"])
     return ", ".join(parts) + f" -> {out}"
