@@ -94,3 +94,18 @@ def test_potential_field_is_pushed_back_from_the_edge():
                                goal=(10.0, 12.0), spec=SPEC))[0])
     with pytest.raises(ValueError):
         PotentialFieldPlanner(road_influence=0.0)
+
+
+def test_potential_field_on_a_two_way_road_keeps_out_of_the_oncoming_lane():
+    p = PotentialFieldPlanner()
+    p.reset(PlannerContext(goal=np.array([30.0, -1.75]), robot_spec=SPEC), seed=0)
+    own = p.lane_force(TWO_WAY, np.array([0.0, -1.75, 0.0, 1.0]), SPEC)
+    straddle = p.lane_force(TWO_WAY, np.array([0.0, -0.3, 0.0, 1.0]), SPEC)  # its left side over the centre line
+    wholly = p.lane_force(TWO_WAY, np.array([0.0, 1.75, 0.0, 1.0]), SPEC)  # east in the westbound lane
+    assert not own.any()
+    assert straddle[1] < 0 and abs(straddle[0]) < 1e-9 and abs(straddle[1]) < p.k_lane
+    np.testing.assert_allclose(wholly, [0.0, -p.k_lane], atol=1e-9)
+    # the edge is also felt ahead: at speed, a bend in the road pushes before the body gets there
+    slow = p.edge_force(L_ROAD, np.array([8.0, 0.0, 0.0, 0.0]), SPEC)
+    fast = p.road_force(L_ROAD, np.array([8.0, 0.0, 0.0, 8.0]), SPEC)
+    assert not slow.any() and fast[0] < 0
