@@ -109,3 +109,26 @@ def test_potential_field_on_a_two_way_road_keeps_out_of_the_oncoming_lane():
     slow = p.edge_force(L_ROAD, np.array([8.0, 0.0, 0.0, 0.0]), SPEC)
     fast = p.road_force(L_ROAD, np.array([8.0, 0.0, 0.0, 8.0]), SPEC)
     assert not slow.any() and fast[0] < 0
+
+
+def test_the_safety_filter_refuses_off_road_actions():
+    """Straight at the goal cuts the L's corner; wearing the safety filter on a map it stays on the road
+    (off-road actions count as unsafe), and told to ignore the map (``use_map=False``) it does not."""
+    from planner.baselines.straight import StraightPlanner
+    from planner.safety_filter import SafetyFilter
+
+    actions = ActionSet(accels=(-0.2, 0.0, 0.2), yaws=tuple(np.deg2rad([-20.0, -8.0, 0.0, 8.0, 20.0])))
+
+    def run(use_map):
+        p = SafetyFilter(StraightPlanner(), use_map=use_map)
+        p.reset(PlannerContext(goal=np.array([10.0, 12.0]), robot_spec=SPEC, action_set=actions), seed=0)
+        return p, drive(p, corner_obs, np.array([0.0, 0.0, 0.0, 1.0]), 40)
+
+    p, on = run(True)
+    assert L_ROAD.footprint_clearance(on, SPEC).min() >= 0.0
+    assert p.fired > 0  # (a one-step filter, not a planner: it stops the robot at the edge, it does not steer)
+    gaps = p.candidate_gaps(corner_obs(np.array([8.0, 1.2, 0.8, 1.5])))  # heading for the corner's inside
+    assert (gaps < 0.0).any() and (gaps >= 0.0).any()  # no agents: only the map makes actions unsafe
+    p, off = run(False)
+    assert L_ROAD.footprint_clearance(off, SPEC).min() < -0.5 and p.fired == 0
+    assert SafetyFilter(PotentialFieldPlanner(use_map=False)).use_map is False
