@@ -140,7 +140,8 @@ def main(argv=None) -> int:
     budget = {"iterations": args.iterations} if args.iterations else (
         {"budget_ms": args.budget_ms} if args.budget_ms else {})
     seeds = range(args.first_seed, args.first_seed + args.episodes)
-    tasks = [(s, p, seed, v) for s in scenarios for p in planners for v in variants for seed in seeds
+    # seed-major within a planner: a run cut short still has both variants on the same seeds
+    tasks = [(s, p, seed, v) for s in scenarios for p in planners for seed in seeds for v in variants
              if not (p in MAP_BLIND and v == "nomap")]
     done: dict = {}
     out = Path(args.out) if args.out else None

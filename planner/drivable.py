@@ -177,8 +177,7 @@ class DrivableMap:
     def footprint_clearance(self, states, spec: RobotSpec) -> np.ndarray:
         """Smallest clearance over the robot's outline points per state, ``(K, 4) -> (K,)``: < 0 means
         part of the body is off the map."""
-        z = self._outline_z(states, spec)
-        return self._bilinear(z.real, z.imag).min(axis=1)
+        return self.footprint_query(states, spec)[0]
 
     def offroad(self, states, spec: RobotSpec, margin: float = 0.0) -> np.ndarray:
         """(K,) bool: part of the body closer than ``margin`` to the edge (or beyond it)."""
@@ -207,19 +206,19 @@ class DrivableMap:
         return self.footprint_query(states, spec, wrong_way=True)[1]
 
     def footprint_query(self, states, spec: RobotSpec, wrong_way: bool = False):
-        """``(footprint_clearance, wrong_way_share or None)`` of K states in one pass over the outline."""
-        states = np.asarray(states, dtype=float).reshape(-1, 4)
-        z = self._outline_z(states, spec)
-        x, y = z.real, z.imag
-        clearance = self._bilinear(x, y).min(axis=1)
-        if not wrong_way:
-            return clearance, None
-        ny, nx = self.directions.shape
-        j = np.minimum(np.maximum((x - self.origin[0]) * self._inv + 0.5, 0.0), nx - 1.0).astype(np.intp)
-        i = np.minimum(np.maximum((y - self.origin[1]) * self._inv + 0.5, 0.0), ny - 1.0).astype(np.intp)
-        mask = self._dir_flat.take(i * nx + j)
-        bit = _SECTOR_BITS.take(heading_sector(states[:, 2]))[:, None]
-        return clearance, ((mask != 0) & ((mask & bit) == 0)).mean(axis=1)
+        """``(footprint_clearance, wrong_way_share or None)`` of K states in one pass over the outline
+        (compiled: :func:`planner.drivable_kernels.footprint_kernel`; :func:`~planner.drivable_kernels.footprint_query_numpy`
+        is the reference)."""
+        from planner.drivable_kernels import footprint_kernel  # numba compiles (or loads its cache) on first use
+
+        states = np.ascontiguousarray(np.asarray(states, dtype=np.float64).reshape(-1, 4))
+        lx, ly = _outline_xy(spec.shape, float(spec.length), float(spec.width))
+        ny, nx = self.clearance.shape
+        clearance = np.empty(len(states))
+        share = np.empty(len(states)) if wrong_way else clearance
+        footprint_kernel(states, lx, ly, self._flat, nx, ny, float(self.origin[0]), float(self.origin[1]), self._inv,
+                         self._dir_flat, _SECTOR_BITS, SECTOR, bool(wrong_way), clearance, share)
+        return clearance, (share if wrong_way else None)
 
 
 def heading_sector(heading) -> np.ndarray:
@@ -256,6 +255,16 @@ def _outline(shape: str, length: float, width: float) -> np.ndarray:
     z = pts[:, 0] + 1j * pts[:, 1]
     z.setflags(write=False)
     return z
+
+
+@lru_cache(maxsize=32)
+def _outline_xy(shape: str, length: float, width: float) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`_outline` as contiguous x and y arrays (the kernel's form)."""
+    z = _outline(shape, length, width)
+    lx, ly = np.ascontiguousarray(z.real), np.ascontiguousarray(z.imag)
+    lx.setflags(write=False)
+    ly.setflags(write=False)
+    return lx, ly
 
 
 # -- rasterisation -------------------------------------------------------------------------------
