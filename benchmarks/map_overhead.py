@@ -6,7 +6,9 @@ The robot of ``mcts_throughput.crowd_obs`` (N pedestrians crossing its way) driv
 (3.5 m lanes, the map of ``crosswalk``'s carriageway) with directed lanes, so both terms (footprint
 clearance and lane direction) are computed for every new node. Each round plans the same observation
 once with ``use_map=True`` and once with ``use_map=False`` (same seed, fixed iterations), so the ratio is
-within one run. Also timed: one ``RoadCost.terms`` call on K states alone. Final line ``RESULT {json}``.
+within one run. Also timed: one ``RoadCost.terms`` call on K states alone, and the footprint query on K
+states compiled (``DrivableMap.footprint_query``) against its numpy reference
+(``planner.drivable_kernels.footprint_query_numpy``), interleaved. Final line ``RESULT {json}``.
 """
 
 from __future__ import annotations
@@ -24,6 +26,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from mcts_throughput import crowd_obs, load_predictor  # noqa: E402
 
 from planner.drivable import DrivableMap, Lane  # noqa: E402
+from planner.drivable_kernels import footprint_query_numpy  # noqa: E402
 from planner.map_cost import RoadCost  # noqa: E402
 from planner.mcts_planner import MCTSPlanner, PlannerConfig  # noqa: E402
 from planner.types import PlannerContext, RobotSpec  # noqa: E402
@@ -73,15 +76,25 @@ def main(argv=None) -> int:
     for _ in range(reps):
         terms.terms(states)
     terms_us = (time.perf_counter() - t) / reps * 1e6
+    query = {"compiled": [], "numpy": []}
+    for _ in range(20):
+        for name, fn in (("compiled", m.footprint_query), ("numpy", lambda *a: footprint_query_numpy(m, *a))):
+            t = time.perf_counter()
+            for _ in range(100):
+                fn(states, spec, True)
+            query[name].append((time.perf_counter() - t) / 100 * 1e6)
+    q_c, q_n = float(np.median(query["compiled"])), float(np.median(query["numpy"]))
     on, off = float(np.median(ms[True])), float(np.median(ms[False]))
     out = {
         "benchmark": "map_overhead", "predictor": source, "k": args.k, "n": args.n, "iterations": args.iterations,
         "decision_ms_map": round(on, 2), "decision_ms_nomap": round(off, 2), "ratio": round(on / off, 3),
         "extra_ms_per_iteration": round((on - off) / args.iterations, 4), "terms_us_per_call": round(terms_us, 1),
+        "query_us_compiled": round(q_c, 1), "query_us_numpy": round(q_n, 1), "query_speedup": round(q_n / q_c, 2),
         "load": os.getloadavg()[0],
     }
     print(f"median decision {on:.1f} ms with the map, {off:.1f} ms without ({on / off:.2f}x); "
-          f"RoadCost.terms on {args.k} states {terms_us:.0f} us", file=sys.stderr)
+          f"RoadCost.terms on {args.k} states {terms_us:.0f} us; footprint query {q_c:.0f} us compiled, "
+          f"{q_n:.0f} us numpy ({q_n / q_c:.1f}x)", file=sys.stderr)
     print("RESULT " + json.dumps(out))
     return 0
 
