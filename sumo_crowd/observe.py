@@ -23,7 +23,8 @@ class Observer:
 
     Call :meth:`reset` at the start of an episode and :meth:`observe` once per control step, in
     order (every frame must be seen, including those where no planning happens, to keep histories).
-    With no robot in the run (NaN robot state) every agent is "sensed".
+    With no robot in the run (NaN robot state) every agent is "sensed". ``Frame.goal`` (privileged,
+    where the world knows it) becomes ``Observation.agent_goal`` for the sensed agents.
 
     Storage: each sample is written twice, at ring column ``c`` and ``c + H`` of a ``2H``-wide
     buffer, so the last H samples, oldest first, are always the contiguous slice ``[c+1, c+H+1)``.
@@ -121,6 +122,7 @@ class Observer:
         n = len(ids)
         rx, ry = float(robot[0]), float(robot[1])
         near = None
+        fgoal = getattr(frame, "goal", None)  # privileged agent goals, where the world knows them
         if n and math.isfinite(rx) and math.isfinite(ry):
             d = pos - robot[:2]
             d *= d
@@ -135,6 +137,7 @@ class Observer:
                 hist = self._buf[:n, window].copy()
             else:
                 hist = self._buf[rows, window]
+            agoal = None if fgoal is None else _copy(fgoal, _F64)
         else:
             sel = near.nonzero()[0]
             agent_ids = tuple(itertools.compress(ids, near.tolist()))
@@ -142,6 +145,7 @@ class Observer:
             heading, size = _take(frame.heading, sel, _F64), _take(frame.size, sel, _F64)
             # rows 0..n-1: rows[sel] == sel; take the rows whole, then the window (a view of the copy)
             hist = self._buf.take(sel if rows is self._last_rows else rows[sel], axis=0)[:, window]
+            agoal = None if fgoal is None else _take(fgoal, sel, _F64)
         return Observation(
             t=float(frame.t),
             robot=robot,
@@ -156,6 +160,7 @@ class Observer:
             agent_history=hist,
             robot_spec=robot_spec if robot_spec is not None else _DEFAULT_SPEC,
             map=self.map,
+            agent_goal=agoal if agoal is None or agoal.ndim == 2 else agoal.reshape(-1, 2),
         )
 
     def history_of(self, agent_id: str) -> np.ndarray:

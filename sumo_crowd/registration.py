@@ -27,6 +27,11 @@ ENVS: tuple[EnvEntry, ...] = (
     EnvEntry("sumo_crowd/OncomingGroup-v0", SUMO_ENV, {"scenario": "oncoming_group"}),
     EnvEntry("sumo_crowd/CircleCrossing-v0", SUMO_ENV, {"scenario": "circle_crossing"}),
     EnvEntry("sumo_crowd/MixedTraffic-v0", SUMO_ENV, {"scenario": "mixed_traffic"}),
+    # the ORCA world (needs the ``orca`` extra to run; the paper's CrowdNav testbed), same env class
+    EnvEntry("sumo_crowd/OrcaMixed-v0", SUMO_ENV, {"scenario": "orca_mixed"}),
+    EnvEntry("sumo_crowd/OrcaMixedBlind-v0", SUMO_ENV, {"scenario": "orca_mixed_blind"}),
+    EnvEntry("sumo_crowd/OrcaCircle-v0", SUMO_ENV, {"scenario": "orca_circle"}),
+    EnvEntry("sumo_crowd/OrcaOncomingGroup-v0", SUMO_ENV, {"scenario": "orca_oncoming_group"}),
 )
 
 

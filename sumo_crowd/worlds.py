@@ -7,6 +7,7 @@ scenarios and says how to install it when it is run):
 ============  ==========================================================================================
 ``sumo``      Eclipse SUMO through libsumo or traci (the bundled scenarios, or a user's ``--scenario-file``)
 ``highway``   highway-env (``pip install -e '.[highway]'``)
+``orca``      ORCA crowds through RVO2 (``pip install -e '.[orca]'``): the paper's CrowdNav testbed
 ``kinematic`` scripted micro-scenes on an open plane, no simulator (:mod:`sumo_crowd.microscenes`)
 ============  ==========================================================================================
 
@@ -42,6 +43,10 @@ class World:
     requires: tuple[str, ...] = ()
     """Importable modules the simulator needs (checked before it is built)."""
     install_hint: str = ""
+    action_kinds: tuple[str, ...] = ("unicycle",)
+    """The kinds of :class:`~planner.types.Action` its simulator executes (its ``action_kinds``)."""
+    robot_shape: str = "rect"
+    """Its robot's ``RobotSpec.shape`` (for measures computed from tracks after the run)."""
 
     def scenario_names(self) -> list[str]:
         return list(_load(self.scenario_names_ref)())
@@ -81,6 +86,12 @@ def _highway_simulator(backend: str | None = None, gui: bool = False):
     return HighwaySimulator(render_mode="human" if gui else None)
 
 
+def _orca_simulator(backend: str | None = None, gui: bool = False):
+    from sumo_crowd.sim.orca import OrcaSimulator
+
+    return OrcaSimulator(gui=gui)
+
+
 WORLDS: dict[str, World] = {
     w.name: w
     for w in (
@@ -91,6 +102,11 @@ WORLDS: dict[str, World] = {
               "sumo_crowd.sim.highway:highway_scenario_names", "sumo_crowd.sim.highway:make_highway_scenario",
               "sumo_crowd.worlds:_highway_simulator", requires=("highway_env",),
               install_hint="pip install -e '.[highway]'"),
+        World("orca", "ORCA crowds (RVO2 via pyrvo): the paper's CrowdNav testbed",
+              "sumo_crowd.sim.orca_scenes:orca_scenario_names", "sumo_crowd.sim.orca_scenes:make_orca_scenario",
+              "sumo_crowd.worlds:_orca_simulator", requires=("pyrvo",),
+              install_hint="pip install -e '.[orca]'", action_kinds=("unicycle", "holonomic"),
+              robot_shape="disc"),
         World("kinematic", "scripted micro-scenes on an open plane (the planners' safety tests)",
               "sumo_crowd.microscenes:scene_names", "sumo_crowd.microscenes:get_scene",
               "sumo_crowd.sim.kinematic:KinematicSimulator"),

@@ -19,7 +19,15 @@ from dataclasses import dataclass
 import numpy as np
 import torch
 
-from planner.predictors.features import encoder_features, robot_positions_with_lookahead
+from planner.predictors.agent_frames import AgentFrames
+from planner.predictors.features import (
+    encoder_features,
+    heading_frame,
+    robot_positions_with_lookahead,
+    robot_step_displacements,
+    social_features,
+    to_frame,
+)
 from planner.predictors.fused_decoder import FusedDecoder, Layout, Workspace
 from planner.predictors.precision import dtype_of, resolve
 from planner.predictors.response_rnn import ResponseRNN
@@ -39,7 +47,9 @@ class RNNStates:
     next agent input, latest predicted mean ``pos``, constant-velocity ``base``); ``p0`` (N, 2) the
     agents' observed positions at the root, ``vel`` (N, 2) their last observed displacement per step
     (``residual_cv`` models). ``ws`` / ``version``: the workspace the rows live in and its version then
-    (None: standalone tensors).
+    (None: standalone tensors). ``frames``: the agents' heading frames at the root and their rotations
+    (``agent_frame`` models, :class:`~planner.predictors.agent_frames.AgentFrames`), else None; with
+    frames, positions and displacements (rows, ``p0``, ``vel``) are in each agent's own frame.
     """
 
     hx: torch.Tensor
@@ -51,6 +61,7 @@ class RNNStates:
     layout: Layout
     ws: Workspace | None = None
     version: int = 0
+    frames: AgentFrames | None = None
 
     def check(self) -> None:
         if self.ws is not None and self.ws.version != self.version:
@@ -62,7 +73,7 @@ class RNNStates:
     def clone(self) -> "RNNStates":
         """A standalone copy (stays valid whatever happens to the workspace)."""
         self.check()
-        return RNNStates(self.hx.clone(), self.cx.clone(), self.k, self.n, self.p0, self.vel, self.layout)
+        return RNNStates(self.hx.clone(), self.cx.clone(), self.k, self.n, self.p0, self.vel, self.layout, frames=self.frames)
 
     # read-only views for inspection and tests (not used on the hot path)
     @property
@@ -80,7 +91,8 @@ class RNNStates:
     @property
     def pos(self) -> torch.Tensor:
         """(K, N, 2) the agents' latest predicted mean positions (world frame)."""
-        return self.cx[:, self.layout.pos].reshape(self.k, self.n, 2)
+        local = self.cx[:, self.layout.pos].reshape(self.k, self.n, 2)
+        return local if self.frames is None else self.frames.to_world(local, torch.empty_like(local))
 
 
 class RNNStatePool:
@@ -91,7 +103,7 @@ class RNNStatePool:
             raise ValueError(f"root state must hold one node, got {root.k}")
         lay = decoder.layout
         self.capacity, self.n, self.decoder, self.layout = int(capacity), root.n, decoder, lay
-        self.p0, self.vel = root.p0, root.vel
+        self.p0, self.vel, self.frames = root.p0, root.vel, root.frames
         n, c = self.n, self.capacity
         # Uninitialised on purpose: a node's rows are written (expansion) before they are ever read,
         # and zeroing ~20k nodes x N agents of hidden rows costs up to a second per decision.
@@ -113,7 +125,7 @@ class RNNStatePool:
             raise ValueError(f"root must hold 1 node x {self.n} agents, got {root.k} x {root.n}")
         if root.layout != self.layout:
             raise ValueError("root state and pool disagree on the model layout")
-        self.p0, self.vel = root.p0, root.vel
+        self.p0, self.vel, self.frames = root.p0, root.vel, root.frames
         self.write(np.array([0]), root)
 
     def _index(self, nodes) -> np.ndarray:
@@ -141,7 +153,7 @@ class RNNStatePool:
             torch.index_select(self.hs, 0, rows, out=v.x_state)
             torch.index_select(self._cs_nodes_t, 0, torch.from_numpy(idx), out=v.c_all.view(k, -1))
         ws.version += 1
-        return RNNStates(v.x_state, v.c_all, k, n, self.p0, self.vel, self.layout, ws, ws.version)
+        return RNNStates(v.x_state, v.c_all, k, n, self.p0, self.vel, self.layout, ws, ws.version, self.frames)
 
     def write(self, nodes, states: RNNStates) -> None:
         idx = self._index(nodes)
@@ -197,18 +209,22 @@ class RNNPredictor:
     def encode(self, agent_history: np.ndarray, robot_history: np.ndarray | None, is_vehicle=None) -> RNNStates:
         """(N, H, 2) agent and (H, 2) robot histories (oldest first, NaN unknown) -> root state (K = 1).
         ``is_vehicle`` (N,) flags (default: all pedestrians) feed models trained with ``use_kind``."""
-        cfg, lay = self.config, self.layout
+        cfg = self.config
         hist = np.asarray(agent_history, dtype=np.float64)
         if hist.ndim != 3 or hist.shape[-1] != 2:
             raise ValueError(f"agent_history must be (N, H, 2), got {hist.shape}")
         hist = hist[:, -cfg.max_obs :]
         n, length = hist.shape[:2]
-        r_enc = None
+        r_enc = r_vel = soc = None
         if cfg.uses_robot:
             rob = np.asarray(robot_history, dtype=np.float64)[-cfg.max_obs :]
             if rob.shape != (length, 2):
                 raise ValueError(f"robot_history must be ({length}, 2), got {rob.shape}")
             r_enc = torch.from_numpy(np.broadcast_to(robot_positions_with_lookahead(rob, cfg.lookahead), (n, length, 2)).astype(np.float32))
+            if cfg.robot_vel:
+                r_vel = torch.from_numpy(np.broadcast_to(robot_step_displacements(rob), (n, length, 2)).astype(np.float32))
+        if cfg.social:
+            soc = torch.from_numpy(social_features(hist).astype(np.float32))
         x = torch.from_numpy(hist.astype(np.float32))
         kind = None
         if cfg.use_kind:
@@ -216,21 +232,30 @@ class RNNPredictor:
             kind = torch.from_numpy(flags.astype(np.float32)).view(n, 1)
         with torch.inference_mode():
             if length < 2:  # no displacement known at all
-                x = torch.cat([x, x], dim=1)
-                if r_enc is not None:
-                    r_enc = torch.cat([r_enc, r_enc], dim=1)
-            feats, valid, first, p0 = encoder_features(x, r_enc, kind)
-        return self.encode_features(feats, valid, first, p0, kind)
+                x, r_enc, r_vel, soc = (None if t is None else torch.cat([t, t], dim=1) for t in (x, r_enc, r_vel, soc))
+            frame = None
+            if cfg.agent_frame:  # the network sees every vector in the agent's heading frame at the root
+                frame = heading_frame(x[:, -1] - x[:, -2])
+                x, r_enc, r_vel = (None if t is None else to_frame(t, frame) for t in (x, r_enc, r_vel))
+                if soc is not None:
+                    soc = torch.cat([to_frame(soc[..., i : i + 2], frame) for i in (0, 2)], -1)
+            feats, valid, first, p0 = encoder_features(x, r_enc, kind, r_vel, cfg.robot_prox, soc)
+        return self.encode_features(feats, valid, first, p0, kind, frame)
 
-    def encode_features(self, feats, valid, first, p0, kind=None) -> RNNStates:
+    def encode_features(self, feats, valid, first, p0, kind=None, frame=None) -> RNNStates:
         """Root state (K = 1 node, N = len(feats) agents) from ``encoder_features`` outputs (as training
         batches hold them): feats (N, S, in_dim), valid (N, S), first (N, 2) last displacement, p0 (N, 2)
-        last position, kind (N, 1) vehicle flags or None."""
+        last position, kind (N, 1) vehicle flags or None; frame (N, 2) the agents' heading frames
+        (``agent_frame`` models: everything, ``first`` and ``p0`` included, is then in those frames, as
+        ``Batch`` holds it)."""
         lay = self.layout
         n = feats.shape[0]
+        if lay.frame != (frame is not None):
+            raise ValueError("agent_frame models need the agents' frames, other models none")
         with torch.inference_mode():
             h, c = self.model.encode(feats, valid)
             agent_in = self.model.normalise_agent(first)
+        frames = None if frame is None else AgentFrames(frame)  # the rows stay in the agents' frames
         hx = torch.zeros(n, lay.state_width, dtype=self.decoder.dtype)
         cx = torch.zeros(n, lay.c_width)
         for j in range(lay.layers):
@@ -247,7 +272,7 @@ class RNNPredictor:
         if lay.residual:
             cx[:, lay.base] = p0
             vel = first.clone()
-        return RNNStates(hx, cx, 1, n, p0.clone(), vel, lay)
+        return RNNStates(hx, cx, 1, n, p0.clone(), vel, lay, frames=frames)
 
     def root(self, obs: Observation) -> RNNStates:
         return self.encode(obs.agent_history, obs.robot_history, np.asarray(obs.agent_kind) == VEHICLE)
@@ -271,9 +296,11 @@ class RNNPredictor:
         ws.ensure(rows)
         return ws
 
-    def step(self, states: RNNStates, robot_now: np.ndarray, robot_next: np.ndarray) -> tuple[RNNStates, Gaussians]:
+    def step(self, states: RNNStates, robot_now: np.ndarray, robot_next: np.ndarray,
+             robot_vel: np.ndarray | None = None) -> tuple[RNNStates, Gaussians]:
         """Advance K nodes one step: robot positions (K, 2) per node, or (K, N, 2) per agent (evaluation
-        on recorded windows, each agent with its own robot)."""
+        on recorded windows, each agent with its own robot). ``robot_vel`` (same shape): the robot's
+        displacement over the step for ``robot_vel`` models; default ``robot_next - robot_now``."""
         k, n = states.k, states.n
         if n == 0 or k == 0:
             e = np.zeros((k, n, 2))
@@ -290,13 +317,17 @@ class RNNPredictor:
         else:
             states.check()
             v = ws.views(b)
-        robot = None
+        robot = rvel = None
         if self.lookahead is not None:
-            r = self._robot(np.asarray(robot_now, dtype=np.float64), np.asarray(robot_next, dtype=np.float64))
-            robot = torch.from_numpy(np.ascontiguousarray(r)).view(k, -1, 2)
-        mu, sigma, rho = self.decoder.step(ws, k, n, robot, states.p0, states.vel)
+            now, nxt = np.asarray(robot_now, dtype=np.float64), np.asarray(robot_next, dtype=np.float64)
+            dt = np.float32 if self.layout.frame else np.float64  # rotated by a float32 product
+            robot = torch.from_numpy(np.ascontiguousarray(self._robot(now, nxt), dtype=dt)).view(k, -1, 2)
+            if self.layout.vel:
+                dv = nxt - now if robot_vel is None else np.asarray(robot_vel, dtype=np.float64)
+                rvel = torch.from_numpy(np.ascontiguousarray(dv, dtype=dt)).view(k, -1, 2)
+        mu, sigma, rho = self.decoder.step(ws, k, n, robot, states.p0, states.vel, rvel, states.frames)
         ws.version += 1
-        new = RNNStates(v.x_state, v.c_all, k, n, states.p0, states.vel, self.layout, ws, ws.version)
+        new = RNNStates(v.x_state, v.c_all, k, n, states.p0, states.vel, self.layout, ws, ws.version, states.frames)
         return new, Gaussians(mu=mu, sigma=sigma, rho=rho)
 
     def rollout(self, obs: Observation, robot_path: np.ndarray) -> list[Gaussians]:

@@ -3,7 +3,8 @@ windows, beside the training model's ``forward`` (:func:`planner.predictors.eval
 with a clip-level bootstrap of the difference between two predictions.
 
 The windows are decoded as ONE node whose agents are the windows (each with its own robot path, the
-step's per-agent robot input), ``PRED`` steps, exactly as the tree would decode them.
+step's per-agent robot input and, for ``robot_vel`` models, the recorded robot displacement), ``PRED``
+steps, exactly as the tree would decode them.
 """
 
 from __future__ import annotations
@@ -11,6 +12,7 @@ from __future__ import annotations
 import numpy as np
 import torch
 
+from planner.predictors.features import from_frame
 from planner.predictors.sequences import OBS, PRED, Windows, window_batch
 
 
@@ -20,15 +22,19 @@ def predict_means_stepwise(predictor, win: Windows, batch_size: int = 2048) -> n
     out = []
     for i in range(0, len(win), batch_size):
         b = window_batch(win, slice(i, i + batch_size), OBS, cfg)
-        states = predictor.encode_features(b.enc_feats, b.enc_valid, b.first_disp, b.p0, b.kind)
+        states = predictor.encode_features(b.enc_feats, b.enc_valid, b.first_disp, b.p0, b.kind, b.frame)
         m = b.p0.shape[0]
-        robot = None
-        if b.robot_future is not None:
-            robot = (b.robot_future + b.p0.unsqueeze(1)).numpy().astype(np.float64)  # (m, PRED, 2) absolute
+        world = (lambda v: v) if b.frame is None else (lambda v: from_frame(v, b.frame))
+        robot = rvel = None
+        if b.robot_future is not None:  # (m, PRED, 2) absolute, world frame
+            robot = world(b.robot_future + b.p0.unsqueeze(1)).numpy().astype(np.float64)
+        if b.robot_vel is not None:
+            rvel = world(b.robot_vel).numpy().astype(np.float64)
         steps = []
         for j in range(PRED):
             r = np.zeros((1, m, 2)) if robot is None else robot[None, :, j]
-            states, g = predictor.step(states, r, r)  # robot_now == robot_next: the input itself, any dt
+            v = None if rvel is None else rvel[None, :, j]
+            states, g = predictor.step(states, r, r, v)  # robot_now == robot_next: the input itself, any dt
             steps.append(g.mu[0])
         out.append(np.stack(steps, axis=1))
     return np.concatenate(out) if out else np.zeros((0, PRED, 2))
