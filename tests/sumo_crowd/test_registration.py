@@ -44,6 +44,7 @@ def test_import_registers_every_env_and_imports_nothing_heavy():
     out = _run(CHEAP)
     assert out["heavy"] == []
     assert out["registered"] == out["ids"] and "sumo_crowd/Crosswalk-v0" in out["ids"] and len(out["ids"]) >= 5
+    assert "sumo_crowd/OrcaCircle-v0" in out["registered"]  # the ORCA world's envs too
 
 
 def test_make_works_after_import_and_with_the_module_prefix():
