@@ -84,6 +84,12 @@ def _plain(spec, seed):
             math.atan2(gy - y, gx - x))
 
 
+def _start_velocity(spec, h):
+    """The robot's speed and velocity at t = 0, as the world starts it (facing its goal)."""
+    v = min(spec.robot_start_speed, spec.v_max)
+    return v, (v * math.cos(h), v * math.sin(h))
+
+
 def _unicycle(h, v, a, v_max):
     h = (h + a.yaw + math.pi) % (2.0 * math.pi) - math.pi
     v = min(max(v + a.accel, 0.0), v_max)
@@ -97,8 +103,7 @@ def run_raw(spec, seeds, actions):
     cpu, steps = 0.0, 0
     for seed in seeds:
         params, scene, n, goals, pos, x, y, h = _plain(spec, seed)
-        v = min(spec.robot_start_speed, v_max)  # as the world starts its robot
-        rvel = (v * math.cos(h), v * math.sin(h))
+        v, rvel = _start_velocity(spec, h)
         sim = pyrvo.RVOSimulator(dt, *params)
         for p in pos:
             sim.add_agent(tuple(p), *params, (0.0, 0.0))
@@ -128,8 +133,7 @@ def run_per_human(spec, seeds, actions):
     cpu, steps = 0.0, 0
     for seed in seeds:
         params, scene, n, goals, pos, x, y, h = _plain(spec, seed)
-        v = min(spec.robot_start_speed, v_max)  # as the world starts its robot
-        rvel = (v * math.cos(h), v * math.sin(h))
+        v, rvel = _start_velocity(spec, h)
         vel = [(0.0, 0.0)] * n
         sims = []
         for i in range(n):  # agent 0: the human itself; then the other humans; then the robot
