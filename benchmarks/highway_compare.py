@@ -12,8 +12,11 @@ Every planner runs the same seeds ``0..episodes-1`` through the project's episod
 (``sumo_crowd.episode.run_episode`` with a :class:`~sumo_crowd.sim.highway.HighwaySimulator`), so the
 outcomes are scored by the project's geometry (success / collision / timeout). ``idm`` is the
 ``sumo-driver`` planner: highway-env's IDMVehicle drives the ego on its route to the same goal.
-Also reported: highway-env's own ``crashed`` flag, its "arrived" test, and the share of steps the
-ego spent off the road (our planners know nothing about lanes).
+Also reported: highway-env's own ``crashed`` flag, its "arrived" test (on the destination's exit lane,
+from where the goal region starts), and the share of the ego's steps with its body partly off the
+drivable map (``offroad_share`` of the episode summary, from the map the planners see:
+``sumo_crowd/sim/highway_map.py``; highway-env's own ``on_road`` test of the ego's centre is
+``highway_offroad_share``). ``--no-map`` runs the planners without the map (the paper's cost).
 
 Prints one line per planner and a final ``RESULT {json}`` line.
 """
@@ -45,6 +48,8 @@ def options_for(name: str, seed: int, args, spec) -> dict:
 
     real = ALIASES.get(name, name)
     options = {"seed": seed}
+    if args.no_map:
+        options["use_map"] = False
     if real.startswith("mcts"):
         options.update({"iterations": args.iterations} if args.iterations else {"budget_ms": args.budget_ms})
     if uses_checkpoint(real):
@@ -77,7 +82,7 @@ def run_one(name: str, seed: int, args, spec) -> dict:
     summary = run_episode(spec, make(name, seed, args, spec), seed, sim=sim).summary
     stats = sim.stats()
     return {**summary, **stats, "torch_threads": torch.get_num_threads(),
-            "offroad_share": stats["highway_offroad_steps"] / max(1, summary["steps"])}
+            "highway_offroad_share": stats["highway_offroad_steps"] / max(1, summary["steps"])}
 
 
 def summarise(rows: list[dict]) -> dict:
@@ -99,7 +104,10 @@ def summarise(rows: list[dict]) -> dict:
         "any_collision_rate": sum(r["outcome"] == "collision" or r["highway_crashed"] for r in rows) / n
         if n else float("nan"),
         "highway_arrived_rate": share("highway_arrived"),
-        "offroad_share": float(np.mean([r["offroad_share"] for r in rows])) if n else float("nan"),
+        # share of all the episodes' robot steps (the summary's per-episode share, weighted by its steps)
+        "offroad_share": float(sum(r["offroad_share"] * (r["steps"] + 1) for r in rows)
+                               / sum(r["steps"] + 1 for r in rows)) if n else float("nan"),
+        "highway_offroad_share": float(np.mean([r["highway_offroad_share"] for r in rows])) if n else float("nan"),
         "time_to_goal_s_mean": float(np.mean(ttg)) if ttg else float("nan"),
         "min_distance_m_median": float(np.median([r["min_distance_m"] for r in rows])) if n else float("nan"),
         "plan_ms_mean": float(np.mean(plan)) if plan else float("nan"),
@@ -118,6 +126,7 @@ def main(argv=None) -> int:
     budget.add_argument("--budget-ms", type=float, default=200.0, help="MCTS time budget per decision")
     ap.add_argument("--rnn-checkpoint", help="response-RNN checkpoint for mcts-rnn (default: the scenario's own)")
     ap.add_argument("--workers", type=int, default=1, help="parallel episode processes (default 1)")
+    ap.add_argument("--no-map", action="store_true", help="planners ignore the drivable map (the paper's cost)")
     args = ap.parse_args(argv)
     try:
         spec = make_highway_scenario(args.scenario)
@@ -159,6 +168,7 @@ def main(argv=None) -> int:
         "destination": spec.destination,
         "seeds": [seeds.start, seeds.stop - 1],
         **budget,
+        "use_map": not args.no_map,
         "action_set": {"accels": list(spec.action_set.accels), "yaws": list(spec.action_set.yaws)},
         "planners": results,
         "rnn_checkpoint": options_for("mcts-rnn", 0, args, spec).get("checkpoint") if any(

@@ -24,8 +24,8 @@ ACTION_SETS = ("world", "paper")
 @dataclass(frozen=True)
 class PlannerConfig(SearchConfig):
     """MCTS planner settings: every :class:`planner.mcts.search.SearchConfig` field (k, c, max_depth,
-    budget_ms, iterations, max_nodes, sef, weights, normalise, virtual_loss, widen, goal_norm) plus the
-    planner's own ``seed`` and ``torch_threads``."""
+    budget_ms, iterations, max_nodes, sef, weights, normalise, virtual_loss, widen, goal_norm, use_map,
+    map_weights) plus the planner's own ``seed`` and ``torch_threads``."""
 
     seed: int = 0
     actions: str = "world"

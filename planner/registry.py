@@ -45,9 +45,9 @@ _SARL_CACHE: dict = {}
 PRESETS: dict[str, dict] = {
     "default": {},
     # The paper's configuration (Eiffert et al. 2020): its 25 actions, plain UCT over randomly ordered
-    # expansions, SEF scores only, no safety layer.
+    # expansions, SEF scores only, no safety layer, no drivable map.
     "paper": dict(actions="paper", normalise=False, widen=None, goal_norm=False, prior=False, ics=False,
-                  choose_share=None, safety=False),
+                  choose_share=None, safety=False, use_map=False),
 }
 SAFETY_DEFAULT = {"mcts-rnn": True, "mcts-rnn-sef2": True, "mcts-cv": True, "potential-field": False,
                   **{n: False for n in SARL_PLANNERS}}

@@ -7,6 +7,11 @@ set: the one the planner valued most (when it reports per-action values, as the 
 ``last_info["root_values"]``), else the one closest to its choice; when no action is safe, the least
 unsafe one (largest margin-reduced gap), ties broken towards harder braking. Each override is counted:
 ``last_info["safety_fired"]`` (bool) and ``["safety_reason"]`` (str), summed per episode by the world.
+
+With a drivable map in the observation (and unless the wrapped planner was told to ignore it,
+``use_map=False``), an action that takes the body off the map (:class:`planner.map_cost.RoadCost`: closer
+than the margin to the edge, or further off than the robot already is) is unsafe too: its gap is at most
+``clearance - limit`` (< 0), so among unsafe actions the least off-road one is the least unsafe.
 """
 
 from __future__ import annotations
@@ -18,13 +23,14 @@ import numpy as np
 from planner.braking import BrakingCheck, strongest_decel
 from planner.cost import AgentDiscs
 from planner.kinematics import unicycle_step
+from planner.map_cost import MapWeights, RoadCost
 from planner.types import UNICYCLE, Action, Observation, PlannerContext
 
 
 class SafetyFilter:
     action_kind = UNICYCLE
 
-    def __init__(self, planner, check: BrakingCheck | None = None):
+    def __init__(self, planner, check: BrakingCheck | None = None, use_map: bool | None = None):
         if getattr(planner, "action_kind", UNICYCLE) != UNICYCLE:
             raise ValueError("SafetyFilter wraps unicycle planners only")
         self.inner = planner
@@ -34,6 +40,11 @@ class SafetyFilter:
         self.context: PlannerContext | None = None
         self.last_info: dict = {}
         self.fired = 0
+        config = getattr(planner, "config", None)
+        if use_map is None:  # follow the wrapped planner (an A/B without the map drops it here too)
+            use_map = getattr(planner, "use_map", getattr(config, "use_map", True))
+        self.use_map = bool(use_map)
+        self.map_weights = getattr(config, "map_weights", None) or MapWeights()
 
     def __getattr__(self, name):
         """Everything else (``config``, ``predictor``, ...) is the wrapped planner's."""
@@ -59,6 +70,16 @@ class SafetyFilter:
         table = ctx.action_set.table
         robot = np.asarray(obs.robot, dtype=float)
         nxt = unicycle_step(np.broadcast_to(robot, (len(table), 4)), table[:, 0], table[:, 1], spec.dt, spec.v_max)
+        gaps = self._agent_gaps(obs, nxt)
+        if self.use_map and obs.map is not None:  # off-road actions are unsafe (planner/map_cost.py)
+            road = RoadCost(obs.map, spec, robot, self.map_weights)
+            terms = road.terms(nxt)
+            gaps = np.where(terms.offroad, np.minimum(gaps, terms.clearance - road.limit - 1e-9), gaps)
+        return gaps
+
+    def _agent_gaps(self, obs: Observation, nxt: np.ndarray) -> np.ndarray:
+        spec = self.context.robot_spec
+        table = self.context.action_set.table
         n = obs.n_agents
         if n == 0:
             return np.full(len(table), np.inf)

@@ -1,6 +1,6 @@
 """A gymnasium env over the same pieces as the episode loop (Simulator + Observer + safety).
 
-``import sumo_crowd.env`` registers one env per bundled scenario::
+``import sumo_crowd`` registers one env per bundled scenario (:mod:`sumo_crowd.registration`)::
 
     sumo_crowd/SharedSpace-v0  sumo_crowd/Crosswalk-v0  sumo_crowd/OncomingGroup-v0
     sumo_crowd/CircleCrossing-v0  sumo_crowd/MixedTraffic-v0
@@ -10,7 +10,7 @@ and, for the ORCA world (needs the ``orca`` extra to run; the paper's CrowdNav t
     sumo_crowd/OrcaMixed-v0  sumo_crowd/OrcaMixedBlind-v0  sumo_crowd/OrcaCircle-v0
     sumo_crowd/OrcaOncomingGroup-v0
 
-(``gymnasium.make("sumo_crowd.env:sumo_crowd/Crosswalk-v0")`` imports and registers in one go.)
+(``gymnasium.make("sumo_crowd:sumo_crowd/Crosswalk-v0")`` imports and registers in one go.)
 
 * Actions: ``Discrete(25)``, the scenario's action set (default the paper's; index = i_accel * 5 +
   i_yaw), or with ``continuous=True`` a ``Box([-1, 1]^2)`` scaled onto the set's (accel, yaw) range.
@@ -41,19 +41,11 @@ from gymnasium import spaces
 from planner.types import VEHICLE, Action, ActionSet
 from sumo_crowd.errors import SimulationError
 from sumo_crowd.observe import Observer
+from sumo_crowd.registration import ENVS, SUMO_ENV, register_envs
 from sumo_crowd.safety import check_frame
 
-ENV_IDS = {
-    "shared_space": "sumo_crowd/SharedSpace-v0",
-    "crosswalk": "sumo_crowd/Crosswalk-v0",
-    "oncoming_group": "sumo_crowd/OncomingGroup-v0",
-    "circle_crossing": "sumo_crowd/CircleCrossing-v0",
-    "mixed_traffic": "sumo_crowd/MixedTraffic-v0",
-    "orca_mixed": "sumo_crowd/OrcaMixed-v0",
-    "orca_mixed_blind": "sumo_crowd/OrcaMixedBlind-v0",
-    "orca_circle": "sumo_crowd/OrcaCircle-v0",
-    "orca_oncoming_group": "sumo_crowd/OrcaOncomingGroup-v0",
-}
+ENV_IDS = {e.kwargs["scenario"]: e.id for e in ENVS if e.entry_point == SUMO_ENV}
+"""Bundled SUMO scenario -> its gymnasium id."""
 AGENT_FEATURES = 6
 _POS_BOUND = 1.0e4
 _VEL_BOUND = 100.0
@@ -248,11 +240,4 @@ class SumoCrowdEnv(gym.Env):
                 self._running = False
 
 
-def register_envs() -> None:
-    """Register the bundled scenarios' envs (idempotent)."""
-    for scenario, env_id in ENV_IDS.items():
-        if env_id not in gym.registry:
-            gym.register(id=env_id, entry_point="sumo_crowd.env:SumoCrowdEnv", kwargs={"scenario": scenario})
-
-
-register_envs()
+register_envs()  # (already done by ``import sumo_crowd``; idempotent)

@@ -30,6 +30,7 @@ from sumo_crowd.fileio import atomic_write
 from sumo_crowd.metrics import episode_metrics
 from sumo_crowd.observe import Observer
 from sumo_crowd.results import SUMMARY_FIELDS
+from sumo_crowd.roadmap import episode_map, offroad_share, robot_states
 from sumo_crowd.safety import check_frame, maybe_close
 
 TRAJECTORY_FILE = "trajectory.parquet"
@@ -238,6 +239,8 @@ def run_episode(
     outcome, message, steps, time_to_goal = "timeout", "", 0, float("nan")
     plan_ms: list[float] = []
     recorder = None
+    robot_spec = None
+    drivable = None
     decisions = DecisionRecorder()
     robot_shape = RECT
     stats: dict = {}
@@ -254,6 +257,7 @@ def run_episode(
         goal = np.asarray(sim.goal, dtype=float)
         recorder = EpisodeRecorder(episode_id, robot_spec)
         observer = Observer(spec.sensing_radius)
+        drivable = observer.map = episode_map(sim, spec) if with_robot else None  # static per episode
         use_planner = with_robot and robot_mode == "planner"
         if with_robot:
             planner.reset(
@@ -336,6 +340,8 @@ def run_episode(
     summary.update(_plan_stats(plan_ms))
     summary.update(episode_metrics(tracks, robot_shape))
     summary["car_time_loss_s"] = float(stats.get("car_time_loss_s", float("nan")))
+    summary["offroad_share"] = (offroad_share(drivable, robot_states(tracks), robot_spec)
+                                if robot_spec is not None else float("nan"))
     summary["robot_shape"] = robot_shape
     summary["safety_interventions"] = decisions.safety_interventions if decisions.reports_safety else float("nan")
     summary.update(collision_fields(tracks, outcome, robot_shape))

@@ -30,6 +30,9 @@ class Observer:
     buffer, so the last H samples, oldest first, are always the contiguous slice ``[c+1, c+H+1)``.
     """
 
+    map = None
+    """The episode's drivable map (static; set once by the episode loop), passed on in every Observation."""
+
     def __init__(self, sensing_radius: float, history: int = DEFAULT_HISTORY, capacity: int = 64):
         if history < 1:
             raise ValueError("history must be >= 1")
@@ -156,6 +159,7 @@ class Observer:
             agent_size=size if size.ndim == 2 else size.reshape(-1, 2),
             agent_history=hist,
             robot_spec=robot_spec if robot_spec is not None else _DEFAULT_SPEC,
+            map=self.map,
             agent_goal=agoal if agoal is None or agoal.ndim == 2 else agoal.reshape(-1, 2),
         )
 

@@ -25,6 +25,7 @@ SUMMARY_FIELDS = (
     "disturbance_0_5",     # ... > 0.5 m/s^2
     "disturbance_0_25",    # ... > 0.25 m/s^2
     "car_time_loss_s",     # float, summed time loss of SUMO cars (NaN when there are none)
+    "offroad_share",       # float, share of robot steps with its body partly off the drivable map (NaN: no map)
     "wall_time_s",         # float
     "robot_shape",         # RobotSpec.shape: "rect" | "disc" (the footprint collisions were checked with)
     "safety_interventions",  # int, decisions where a safety layer overrode the planner (NaN: planner has none)

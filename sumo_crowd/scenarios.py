@@ -43,6 +43,10 @@ class ScenarioSpec:
     robot_decel: float = 2.0
     """The robot's strongest braking (m/s^2), likewise."""
     robot_start_speed: float = 0.0
+    road_vehicle: bool = False
+    """The robot is a road vehicle: it should drive with its lanes' direction (the drivable map's lanes are
+    directed, and planners that read the map may penalise driving against them; sumo_crowd/roadmap.py).
+    False: its lanes are area only, any direction (a robot in a shared space)."""
     # Pedestrian demand drawn per seed: count, trips as (start, goal) points, each moved along its
     # lane by up to ``ped_jitter_m``; departures uniform in ``ped_depart_window_s``; walking speed
     # normal(mean, sd) clipped to [0.5, 2].
@@ -160,6 +164,7 @@ BUNDLED: dict[str, ScenarioSpec] = {
             car_count=(2, 5),
             car_routes=(("WC", "CE"), ("EC", "CW")),
             car_depart_window_s=(0.0, 25.0),
+            road_vehicle=True,
         ),
         ScenarioSpec(
             name="oncoming_group",
@@ -202,6 +207,7 @@ BUNDLED: dict[str, ScenarioSpec] = {
             car_routes=(("WC", "CE"), ("EC", "CW"), ("WC", "CS"), ("EC", "CS"), ("SC", "CE"), ("SC", "CW")),
             car_depart_window_s=(0.0, 20.0),
             car_max_speed=5.56,
+            road_vehicle=True,
         ),
     )
 }

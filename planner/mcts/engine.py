@@ -49,6 +49,7 @@ class CompiledEngine:
             self._ibuf, self._fbuf = work_buffers(k, len(self.mcts.action_set))
             self._states = np.zeros((2, k, 4))
             self._leaves, self._back = np.zeros(2 * k, np.int64), np.zeros(2 * k)
+            self._no_map_cost, self._no_map_block = np.zeros(k), np.zeros(k, dtype=np.bool_)
 
     def start(self, run) -> None:
         """Constants of this decision (after :meth:`MCTS.start` built ``run``)."""
@@ -136,11 +137,15 @@ class CompiledEngine:
         pool.write(tree.pool_id[ids], states)
         run.predictor_s += time.perf_counter() - tp
         f64 = np.float64
+        map_cost, map_block = self._no_map_cost, self._no_map_block
+        if run.road is not None:  # --- drivable map (planner/map_cost.py), in numpy for the K new nodes ---
+            terms = run.road.terms(nxt)
+            map_cost, map_block = _C(terms.cost, dtype=f64), _C(terms.offroad, dtype=np.bool_)
         m = score_kernel(
             ids, parents, nxt, _C(g.mu, dtype=f64), _C(g.sigma, dtype=f64), _C(g.rho, dtype=f64), revisit, self._goal,
             self._scale, self._ttc_times, self._veh, self._half, self._a_h, self._a_c, self._a_s, self._a_rad,
             self._lo, self._hi, self._params, tree.robot, tree.agent_mu, tree.agent_sigma, tree.agent_rho,
             tree.agent_vel, tree.reward, tree.terminal, tree.untried, tree.depth, self._pre, self._vel, self._leaves,
-            self._back)
+            self._back, map_cost, map_block)
         backup_kernel(self._leaves[:m], self._back[:m], tree.ancestors, tree.visits, tree.value_sum, tree.untried,
                       tree.n_children, tree.avail, *self._widen)

@@ -262,11 +262,14 @@ def _social(x, y, rc, rs, mu, sigma, rho, i, vel, prev_vel, par, depth, veh, hal
 @jit
 def score_kernel(ids, parents, nxt, mu, sigma, rho, revisit, goal, scale, ttc_times, veh, half, a_h, a_c, a_s, a_rad,
                  speed_lo, speed_hi, p, robot, agent_mu, agent_sigma, agent_rho, agent_vel, reward, terminal, untried,
-                 depth, pre, vel, leaves, back):
+                 depth, pre, vel, leaves, back, map_cost, map_block):
     """Score the new nodes ``ids`` (children of ``parents``, robot states ``nxt``, predicted Gaussians
     ``mu``/``sigma``/``rho``) and write them into the tree; list the leaves to back up (the new nodes,
     then the ``revisit`` leaves) in ``leaves`` and their rewards in ``back``; returns how many. Scratch
-    space: ``pre`` (N, BOX_PAIR), ``vel`` (N, 2); ``leaves`` / ``back`` hold at least K + len(revisit)."""
+    space: ``pre`` (N, BOX_PAIR), ``vel`` (N, 2); ``leaves`` / ``back`` hold at least K + len(revisit).
+    ``map_cost`` (>= K,) / ``map_block`` (>= K,) the drivable map's terms of the new nodes
+    (:mod:`planner.map_cost`, computed by the caller; zeros / False without a map): the cost adds to the
+    node's, a blocked (off-road) node scores like an overlap."""
     k = len(ids)
     n_agents = len(veh)
     n_act = len(speed_lo)
@@ -293,8 +296,8 @@ def score_kernel(ids, parents, nxt, mu, sigma, rho, revisit, goal, scale, ttc_ti
         d = depth[node]
         social, n_overlap = _social(x, y, rc, rs, mu, sigma, rho, i, vel, agent_vel, par, d, veh, half, a_c, a_s,
                                     a_rad, pre, p)
-        cost = cost + social + p[P_OVERLAP] * n_overlap
-        overlap = n_overlap > 0
+        cost = cost + social + p[P_OVERLAP] * n_overlap + map_cost[i]  # map: planner/map_cost.py
+        overlap = n_overlap > 0 or map_block[i]
         unsafe = False
         if overlap:
             rew = 0.0

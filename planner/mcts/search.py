@@ -12,7 +12,10 @@ One iteration:
    :func:`unicycle_step`, and ONE batched ``predictor.step`` for all K new nodes;
 3. **evaluate** each new node with SEF1/SEF2 (:mod:`planner.cost`), no rollouts; a node from which the robot
    could not brake without driving into a predicted agent scores like an overlap (``ics``,
-   :mod:`planner.braking`): the braking distance reaches beyond the tree's few steps;
+   :mod:`planner.braking`): the braking distance reaches beyond the tree's few steps; with a drivable map
+   in the observation (and ``use_map``) also its terms (:mod:`planner.map_cost`, computed in numpy for
+   the K new nodes and handed to either engine's scoring): off-road nodes score 0 and end their branch,
+   as overlaps do, and the lane term adds to the node's cost;
 4. **back up** the rewards along the paths (one scatter-add).
 
 Selection (the K descents, vectorised level by level) lives in :mod:`planner.mcts.select`.
@@ -29,6 +32,7 @@ import numpy as np
 from planner.braking import BrakingCheck, strongest_decel
 from planner.cost import SEFS, AgentDiscs, CostWeights, RewardScale, evaluate
 from planner.kinematics import unicycle_step
+from planner.map_cost import MapWeights, RoadCost
 from planner.mcts.prior import GoalPrior
 from planner.mcts.reuse import inheritance, replay
 from planner.mcts.select import select_batch
@@ -95,6 +99,9 @@ class SearchConfig:
     engine: str = "numba"
     """How the tree's work runs: "numba" (compiled kernels, :mod:`planner.mcts.engine`) or "numpy" (the
     vectorised reference). Both grow the same tree for the same seed."""
+    use_map: bool = True
+    """Use the observation's drivable map (planner/map_cost.py) when it has one; False: the paper's cost."""
+    map_weights: MapWeights = field(default_factory=MapWeights)
 
     def __post_init__(self):
         if self.reuse_charge not in ("calls", "nodes"):
@@ -149,6 +156,7 @@ class _Run:
     prior: GoalPrior | None = None
     braking: BrakingCheck | None = None
     kind: np.ndarray | None = None
+    road: RoadCost | None = None  # drivable map terms (planner/map_cost.py); None: no map / map off
     predictor_s: float = 0.0
     setup_s: float = 0.0
     inherited: int = 0
@@ -237,6 +245,7 @@ class MCTS:
             prior=GoalPrior(self.action_set, self.spec, goal_tolerance) if cfg.prior else None,
             kind=np.asarray(obs.agent_kind),
             braking=(cfg.braking or BrakingCheck(decel=strongest_decel(self.action_set.accels))) if cfg.ics else None,
+            road=RoadCost(obs.map, self.spec, robot0, cfg.map_weights) if cfg.use_map and obs.map is not None else None,
         )
         if self._engine is not None:
             self._engine.start(self._run)
@@ -387,14 +396,17 @@ class MCTS:
             nxt, goal, g, tree.agent_mu[parents], tree.agent_vel[parents], run.discs, self.spec, run.weights, cfg.sef,
             depth,
         )
-        cost = ev.cost
+        cost, blocked = ev.cost, ev.overlap
+        if run.road is not None:  # --- drivable map (planner/map_cost.py): off-road scores like an overlap ---
+            terms = run.road.terms(nxt)
+            cost, blocked = cost + terms.cost, blocked | terms.offroad
         if run.braking is not None and cfg.ttc_weight > 0.0:
             ttc = run.braking.time_to_collision(nxt, g.mu, ev.agent_vel, run.discs, self.spec)
             cost = cost + cfg.ttc_weight * (1.0 - ttc / run.braking.ttc_horizon)
         reward = run.scale.reward(cost, depth)
-        reward[ev.overlap] = 0.0
+        reward[blocked] = 0.0
         at_goal = np.hypot(nxt[:, 0] - goal[0], nxt[:, 1] - goal[1]) <= run.goal_tolerance
-        terminal = ev.overlap | at_goal
+        terminal = blocked | at_goal
         if run.braking is not None:
             fault = run.braking.fault_gap(nxt, g.mu, ev.agent_vel, run.discs, self.spec, run.kind)
             unsafe = fault < 0.0

@@ -49,6 +49,8 @@ def register(subparsers) -> None:
                    help="the MCTS planners' configuration: default (this project's safe planner) or paper "
                         "(Eiffert et al. 2020 exactly: its action set, plain UCT, no braking test or safety filter)")
     p.add_argument("--no-robot", action="store_true", help="run the same seed without the robot (baseline)")
+    p.add_argument("--no-map", action="store_true",
+                   help="the planner ignores the drivable map (the paper's cost; offroad_share is still measured)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=run)
 
@@ -96,6 +98,8 @@ def planner_options(args) -> dict:
         from sumo_crowd.planners import sarl_checkpoint_options
 
         options.update(sarl_checkpoint_options(args.sarl_checkpoint))
+    if getattr(args, "no_map", False):
+        options["use_map"] = False
     if getattr(args, "precision", None) is not None:
         options["precision"] = args.precision
     if getattr(args, "preset", None) not in (None, "default"):
@@ -112,6 +116,8 @@ def format_result(summary: dict, out: Path) -> str:
     parts.append(f"path {s['path_length_m']:.1f} m")
     if math.isfinite(s["min_distance_m"]):
         parts.append(f"min distance {s['min_distance_m']:.2f} m")
+    if math.isfinite(s.get("offroad_share", math.nan)):
+        parts.append(f"off-road {100 * s['offroad_share']:.0f}% of steps")
     if s["message"]:
         parts.append(s["message"])
     return ", ".join(parts) + f" -> {out}"

@@ -25,116 +25,30 @@ Mapping (details and the reasons in ``docs/highway.md``):
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
-from pathlib import Path
 
 import numpy as np
 
-from planner.types import VEHICLE, Action, ActionSet, RobotSpec
+from planner.types import VEHICLE, Action, RobotSpec
 from sumo_crowd.errors import SimulationError, UserError
 from sumo_crowd.sim.base import Frame
+from sumo_crowd.sim.highway_control import (  # noqa: F401  (re-exported: the adapter's public names)
+    ACCEL_RANGE,
+    CONTROL_DT,
+    SIMULATION_FREQUENCY,
+    STEERING_RANGE,
+    action_to_continuous,
+)
+from sumo_crowd.sim.highway_map import road_map
+from sumo_crowd.sim.highway_scenarios import (  # noqa: F401  (re-exported)
+    HIGHWAY_ACTIONS,
+    INTERSECTION_ACTIONS,
+    MODELS_DIR,
+    HighwaySpec,
+    highway_scenario_names,
+    make_highway_scenario,
+)
 
-CONTROL_DT = 0.2
-SIMULATION_FREQUENCY = 15
 INSTALL_HINT = "highway-env is not installed: pip install 'sumo-crowd[highway]'"
-# response-RNN checkpoints trained on highway-env tracks (`sumo-crowd collect/train --sim highway`)
-MODELS_DIR = Path(__file__).resolve().parent.parent / "models"
-
-# highway-env's own ContinuousAction defaults (m/s^2, rad); we keep them and say so in the spec.
-ACCEL_RANGE = (-5.0, 5.0)
-STEERING_RANGE = (-math.pi / 4, math.pi / 4)
-
-# The paper's action set (+-0.05 m/s per step) is made for a 2 m/s robot among pedestrians; a car
-# at 10-30 m/s needs speed changes of up to 1 m/s per step (5 m/s^2) and finer yaws at speed.
-INTERSECTION_ACTIONS = ActionSet(
-    accels=(-1.0, -0.4, 0.0, 0.4, 1.0),
-    yaws=tuple(float(np.deg2rad(d)) for d in (-12.0, -4.0, 0.0, 4.0, 12.0)),
-)
-HIGHWAY_ACTIONS = ActionSet(
-    accels=(-1.0, -0.4, 0.0, 0.4, 1.0),
-    yaws=tuple(float(np.deg2rad(d)) for d in (-3.0, -1.0, 0.0, 1.0, 3.0)),
-)
-
-
-@dataclass(frozen=True)
-class HighwaySpec:
-    """A highway-env scenario, usable wherever the episode loop takes a scenario spec.
-
-    ``goal_ahead_m``: distance along the destination lane (intersection) or the start lane (highway).
-    ``action_set``: the planner's action set scaled for cars (see module doc).
-    ``env_config``: overrides merged into the env's default config (after the adapter's own).
-    ``default_checkpoint``: the response-RNN checkpoint (path without suffix) the ``mcts-rnn*``
-    planners use on this scenario when no ``checkpoint`` option is given (``sumo-crowd simulate`` /
-    ``batch``: no ``--checkpoint``); None = the project's shipped default model.
-    """
-
-    name: str
-    env_id: str
-    time_limit_s: float
-    sensing_radius: float
-    goal_tolerance: float
-    goal_ahead_m: float
-    v_max: float
-    action_set: ActionSet
-    destination: str | None = None
-    control_dt: float = CONTROL_DT
-    sim: str = "highway"
-    env_config: dict = field(default_factory=dict)
-    description: str = ""
-    default_checkpoint: str | None = None
-
-
-_SCENARIOS: dict[str, HighwaySpec] = {
-    "intersection-v0": HighwaySpec(
-        name="intersection-v0",
-        env_id="intersection-v0",
-        time_limit_s=20.0,
-        sensing_radius=50.0,
-        goal_tolerance=3.0,
-        goal_ahead_m=25.0,
-        v_max=10.0,
-        action_set=INTERSECTION_ACTIONS,
-        destination="o1",
-        description="4-way intersection, ego turns left (destination o1) across priority traffic",
-        default_checkpoint=str(MODELS_DIR / "highway_intersection_dt1"),
-    ),
-    "highway-v0": HighwaySpec(
-        name="highway-v0",
-        env_id="highway-v0",
-        time_limit_s=20.0,
-        sensing_radius=60.0,
-        goal_tolerance=9.0,  # 4 lanes of 4 m: any lane at the 200 m mark
-        goal_ahead_m=200.0,
-        v_max=30.0,
-        action_set=HIGHWAY_ACTIONS,
-        description="4-lane highway, 50 IDM/MOBIL cars; goal: 200 m ahead, any lane",
-    ),
-    "highway-fast-v0": HighwaySpec(
-        name="highway-fast-v0",
-        env_id="highway-fast-v0",
-        time_limit_s=20.0,
-        sensing_radius=60.0,
-        goal_tolerance=7.0,  # 3 lanes of 4 m
-        goal_ahead_m=200.0,
-        v_max=30.0,
-        action_set=HIGHWAY_ACTIONS,
-        description="highway-v0 with 3 lanes and 20 cars (cheaper); goal: 200 m ahead, any lane",
-    ),
-}
-
-
-def highway_scenario_names() -> tuple[str, ...]:
-    return tuple(sorted(_SCENARIOS))
-
-
-def make_highway_scenario(name: str) -> HighwaySpec:
-    """The :class:`HighwaySpec` called ``name`` (a highway-env id such as ``intersection-v0``)."""
-    try:
-        return _SCENARIOS[name]
-    except KeyError:
-        raise UserError(
-            f"unknown highway-env scenario {name!r}; valid: {', '.join(highway_scenario_names())}"
-        ) from None
 
 
 def _import_highway():
@@ -145,46 +59,6 @@ def _import_highway():
     except ImportError as exc:
         raise UserError(f"{INSTALL_HINT} ({exc})") from None
     return gymnasium, IDMVehicle
-
-
-def action_to_continuous(
-    action: Action,
-    speed: float,
-    *,
-    length: float,
-    v_max: float,
-    dt: float = CONTROL_DT,
-    sim_dt: float = 1.0 / SIMULATION_FREQUENCY,
-    accel_range: tuple[float, float] = ACCEL_RANGE,
-    steering_range: tuple[float, float] = STEERING_RANGE,
-) -> tuple[float, float, float, float]:
-    """Map a planner action to highway-env's normalised ``ContinuousAction`` ``[throttle, steering]``.
-
-    Returns ``(throttle, steering, acceleration m/s^2, steering angle rad)``. The speed target is
-    ``clip(speed + accel, 0, v_max)`` as in ``planner.kinematics.unicycle_step``. highway-env's
-    bicycle model turns at ``v sin(beta) / (L/2)`` with ``beta = atan(tan(delta) / 2)``; over ``n``
-    sub-steps of ``sim_dt`` with speed ``v + a*sim_dt*k`` the heading changes by
-    ``dt * (v + a*sim_dt*(n-1)/2) * sin(beta) / (L/2)``, which we solve for ``delta``.
-    """
-    target = min(max(speed + action.accel, 0.0), v_max)
-    accel = float(np.clip((target - speed) / dt, *accel_range))
-    n = max(1, round(dt / sim_dt))
-    v_eff = speed + accel * sim_dt * (n - 1) / 2.0
-    if abs(v_eff) < 1e-3:
-        delta = 0.0
-    else:
-        sin_beta = action.yaw * (length / 2.0) / (dt * v_eff)
-        beta_max = math.atan(0.5 * math.tan(max(abs(steering_range[0]), abs(steering_range[1]))))
-        beta = math.asin(float(np.clip(sin_beta, -math.sin(beta_max), math.sin(beta_max))))
-        delta = float(np.clip(math.atan(2.0 * math.tan(beta)), *steering_range))
-    throttle = _to_unit(accel, accel_range)
-    steer = _to_unit(delta, steering_range)
-    return throttle, steer, accel, delta
-
-
-def _to_unit(value: float, bounds: tuple[float, float]) -> float:
-    lo, hi = bounds
-    return float(np.clip(2.0 * (value - lo) / (hi - lo) - 1.0, -1.0, 1.0))
 
 
 # highway-env's intersection env overwrites these IDMVehicle *class* attributes on every reset; we
@@ -211,6 +85,10 @@ class HighwaySimulator:
     """Set when highway-env reports the ego ``crashed`` (it checks every 1/15 s sub-step and pushes
     the cars apart, so a frame-based geometric check can miss the contact; a crashed ego is then
     frozen by highway-env). An episode loop should end the episode as ``collision`` with it."""
+
+    drivable_map = None
+    """After ``start``: the road network's :class:`~planner.drivable.DrivableMap` (static per episode;
+    the episode loop hands it to the planner through the observation)."""
 
     def __init__(self, render_mode: str | None = None) -> None:
         self.render_mode = render_mode
@@ -254,6 +132,7 @@ class HighwaySimulator:
         self._env.reset(seed=int(seed))
         ego = self._env.vehicle
         self._goal_from(ego, spec)
+        self.drivable_map = road_map(self._env.road.network, ego.position, spec.goal_ahead_m)
         if robot_mode == "sumo" and with_robot:
             ego = self._replace_ego_with_idm(ego, idm_cls, spec)
         if not with_robot:
@@ -289,9 +168,13 @@ class HighwaySimulator:
                 self.collision_message = self._crash_message(ego)
             self._offroad_steps += not ego.on_road
             dest = spec.destination
-            # highway-env's own "arrived": >= 25 m along an exit lane (here: the destination's)
+            # highway-env's own "arrived" test on the destination's exit lane, from where our goal region
+            # starts (its default, 25 m along the lane, is our goal point: the episode ends up to
+            # goal_tolerance before it, so the default test never passed for a car that drove the lane)
             if dest is not None and hasattr(self._env, "has_arrived"):
-                self._arrived = self._arrived or (ego.lane_index[1] == dest and bool(self._env.has_arrived(ego)))
+                exit_distance = max(spec.goal_ahead_m - spec.goal_tolerance, 0.0)
+                self._arrived = self._arrived or (
+                    ego.lane_index[1] == dest and bool(self._env.has_arrived(ego, exit_distance=exit_distance)))
         return self._frame()
 
     def stats(self) -> dict:

@@ -8,6 +8,8 @@ import pytest
 from mcts_testkit import make_obs
 
 from planner.cost import CostWeights
+from planner.drivable import DrivableMap, Lane
+from planner.map_cost import RoadCost
 from planner.mcts.search import MCTS, SearchConfig
 from planner.mcts_planner import MCTSPlanner, PlannerConfig
 from planner.types import PEDESTRIAN, VEHICLE, ActionSet, Gaussians, PlannerContext, RobotSpec
@@ -75,6 +77,32 @@ def empty(spec):
     return make_obs([], robot=(0, 0, 0.0, 0.5), goal=(6, 2), spec=spec)
 
 
+def two_way(centre, width):
+    """Directed lanes: eastbound centred on y = ``centre``, westbound north of it, ``width`` each."""
+    return DrivableMap.from_shapes([Lane(np.array([[-10.0, centre], [30.0, centre]]), width),
+                                    Lane(np.array([[30.0, centre + width], [-10.0, centre + width]]), width)],
+                                   resolution=0.2)
+
+
+# maps whose trees below hold off-road nodes (reward 0, terminal) near the road's south edge, wrong-way
+# nodes (lane cost: the goal lies in the westbound lane) and a root already off the map (recovery cost)
+EDGE, EDGE_DISC, WRONG_WAY = two_way(0.6, 2.8), two_way(1.0, 3.0), two_way(-0.5, 1.8)
+STRIP = DrivableMap.from_shapes([Lane(np.array([[-10.0, 0.3], [30.0, 0.3]]), 2.4, directed=False)], resolution=0.2)
+
+
+def on_road(scene, drivable):
+    def make(spec):
+        return replace(scene(spec), map=drivable)
+
+    make.__name__ = f"{scene.__name__}_on_road"
+    return make
+
+
+def off_strip(spec):
+    """The robot's body partly off the narrow strip (the root's clearance < 0)."""
+    return replace(crowd(spec), robot=np.array([0.0, -0.6, 0.1, 1.2]), map=STRIP)
+
+
 CASES = {
     "k40-defaults-peds-rect": (dict(k=40), crowd, RECT, 14),
     "k40-defaults-traffic-rect": (dict(k=40), traffic, RECT, 14),
@@ -89,6 +117,10 @@ CASES = {
     "k12-ics-terminal-no-ttc": (dict(k=12, ics_terminal=True, ttc_weight=0.0), crowd, RECT, 25),
     "k40-shallow-revisits": (dict(k=40, max_depth=2, widen=(2.0, 0.25)), crowd, RECT, 12),
     "k40-no-agents": (dict(k=40), empty, RECT, 10),
+    "k40-map-edge-peds-rect": (dict(k=40), on_road(crowd, EDGE), RECT, 14),
+    "k40-map-wrong-way-peds-rect": (dict(k=40), on_road(crowd, WRONG_WAY), RECT, 14),
+    "k12-map-edge-traffic-disc": (dict(k=12, sef="sef2"), on_road(traffic, EDGE_DISC), DISC, 25),
+    "k40-map-root-off-strip": (dict(k=40), off_strip, RECT, 12),
 }
 
 
@@ -148,6 +180,37 @@ def test_cases_exercise_unsafe_overlapping_and_revisited_nodes():
         a.iterate()
     t = a._run.tree
     assert t.visits[0] > t.size  # leaves were backed up again
+
+
+@pytest.mark.parametrize("case, offroad, priced", [("k40-map-edge-peds-rect", True, False),
+                                                   ("k12-map-edge-traffic-disc", True, False),
+                                                   ("k40-map-wrong-way-peds-rect", False, True),
+                                                   ("k40-map-root-off-strip", True, True)])
+def test_map_cases_exercise_offroad_and_lane_cost_nodes(case, offroad, priced):
+    """The map cases' trees hold off-road nodes (scored like overlaps: reward 0, terminal, no children)
+    and/or nodes that pay a map cost (wrong way, or still off the map after a root off it)."""
+    cfg, scene, spec, iterations = CASES[case]
+    obs = scene(spec)
+    a, _ = _pair(cfg, obs, spec)
+    for _ in range(iterations):
+        a.iterate()
+    t = a._run.tree
+    n = t.size
+    terms = RoadCost(obs.map, spec, obs.robot).terms(t.robot[1:n])
+    off = terms.offroad
+    assert off.any() == offroad and (~off).any()
+    assert (t.reward[1:n][off] == 0.0).all() and t.terminal[1:n][off].all() and (t.untried[1:n][off] == 0).all()
+    assert (terms.cost[~off] > 0.0).any() == priced
+    if not offroad:
+        return
+    # without the map the same search keeps the off-road nodes alive
+    m = MCTS(ReactivePredictor(), SearchConfig(iterations=50, use_map=False, **cfg), ROBOT_SET, spec)
+    m.start(obs, np.random.default_rng(7))
+    for _ in range(iterations):
+        m.iterate()
+    tm = m._run.tree
+    off_m = RoadCost(obs.map, spec, obs.robot).terms(tm.robot[1:tm.size]).offroad
+    assert (tm.reward[1:tm.size][off_m] > 0.0).any()
 
 
 def test_planner_defaults_to_the_numba_engine_and_decides_like_numpy():

@@ -97,7 +97,7 @@ def fake_episode(spec, planner, seed, *, with_robot, planner_options, backend):
         "car_time_loss_s": float(rng.uniform(0, 5) if with_robot else rng.uniform(0, 1)),
         "wall_time_s": 0.01,
     }
-    summary.update(robot_shape="rect", safety_interventions=float("nan"), collision_kind="",
+    summary.update(offroad_share=float("nan"), robot_shape="rect", safety_interventions=float("nan"), collision_kind="",
                    collision_robot_speed=float("nan"), collision_agent_speed=float("nan"),
                    collision_approach_mps=float("nan"), nodes_per_decision=float("nan"))
     assert set(summary) == set(SUMMARY_FIELDS)

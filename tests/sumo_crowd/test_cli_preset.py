@@ -27,6 +27,7 @@ def test_paper_preset_builds_the_papers_planner_and_world_planners_ignore_it():
     ours = make_planner("mcts-cv", iterations=2)
     assert not hasattr(paper, "fired") and hasattr(ours, "fired")  # no safety filter in the paper's planner
     assert paper.config.actions == "paper" and paper.config.ics is False and ours.config.ics is True
+    assert paper.config.use_map is False and ours.config.use_map is True
     assert make_planner("straight", preset="paper") is not None
     assert make_planner("sumo-driver", preset="paper") is not None
 

@@ -65,3 +65,18 @@ def test_scenario_file_bad_and_good(tmp_path, capsys):
     assert proc.returncode == 0, proc.stderr[-2000:]
     summary = json.loads((out / "summary.json").read_text())
     assert summary["scenario"] == "example-grid" and summary["steps"] == 10
+
+
+def test_no_map_reaches_the_planner_and_the_off_road_share_is_reported(tmp_path, capsys):
+    import argparse
+
+    from sumo_crowd.commands.simulate import planner_options
+
+    base = dict(checkpoint=None, budget_ms=None, iterations=5)
+    assert planner_options(argparse.Namespace(**base, no_map=True))["use_map"] is False
+    assert "use_map" not in planner_options(argparse.Namespace(**base, no_map=False))
+    out = tmp_path / "nomap"
+    code = main(["simulate", "--scenario", "crosswalk", "--planner", "potential-field", "--no-map", "--time-limit", "2",
+                 "--quiet", "--out", str(out)])
+    assert code == 0 and "off-road" in capsys.readouterr().out
+    assert 0.0 <= json.loads((out / "summary.json").read_text())["offroad_share"] <= 1.0

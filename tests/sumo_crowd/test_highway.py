@@ -197,3 +197,37 @@ def test_episode_with_mcts_cv_and_idm_baseline(tmp_path):
     idm = run_episode(spec, "sumo-driver", 0, sim=HighwaySimulator()).summary
     assert idm["outcome"] in OUTCOMES and idm["outcome"] != "error", idm["message"]
     assert idm["steps"] > 0 and math.isnan(idm["plan_ms_mean"]) and idm["path_length_m"] > 5.0
+
+
+def test_drivable_map_of_the_intersection_holds_its_lanes_not_the_corners():
+    frames, _, sim = run("intersection-v0", 0, 0)
+    m = sim.drivable_map
+    assert m is not None and m.directed and len(m.lanes) == 20  # 4 arms x (in, out, left, right, straight)
+    robot = frames[0].robot
+    assert m.footprint_clearance(robot[None], sim.robot_spec)[0] > 0.5  # the ego starts in its lane
+    assert m.contains(np.array([sim.goal, (0.0, 0.0), (-20.0, 20.0), (20.0, -20.0)])).tolist() == [
+        True, True, False, False]
+    # the ego's incoming lane runs north (-y, heading -90 deg); the exit lane beside it runs south
+    south = np.array([[2.0, 40.0, -math.pi / 2, 5.0], [-2.0, 40.0, -math.pi / 2, 5.0]])
+    assert m.wrong_way(south).tolist() == [False, True]
+    _, _, again = run("intersection-v0", 1, 0)
+    assert again.drivable_map is m  # the same network: one map per process
+
+
+def test_idm_ego_that_drives_its_lane_to_the_goal_has_arrived():
+    # highway-env counts "arrived" from 25 m along the exit lane, our goal point; the episode ends within
+    # goal_tolerance of it, so the check starts where the goal region does
+    from sumo_crowd.episode import run_episode
+
+    spec = make_highway_scenario("intersection-v0")
+    sim = HighwaySimulator()
+    s = run_episode(spec, "sumo-driver", 0, sim=sim).summary
+    assert s["outcome"] == "success" and sim.stats()["highway_arrived"] is True
+    assert s["offroad_share"] == 0.0
+
+
+def test_highway_v0_map_is_cropped_around_the_ego():
+    frames, _, sim = run("highway-v0", 0, 0)
+    x0, _, x1, _ = sim.drivable_map.bounds
+    ego = frames[0].robot[0]
+    assert x0 <= ego - 90.0 and x1 >= ego + 200.0 and x1 - x0 < 600.0

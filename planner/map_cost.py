@@ -1,0 +1,69 @@
+"""The drivable map's terms in the planners' cost: (map, K robot states) -> off-road flags and a lane term.
+
+* **Off-road** (a hard limit, like an overlap): a node whose body comes closer than ``margin`` to the
+  edge of the drivable area (:meth:`planner.drivable.DrivableMap.footprint_clearance` < margin). If the
+  root itself is already that close or off the map (the world put the robot there), the limit is the
+  root's own clearance: the search may not go further off, and ``recover`` (cost per metre off the map)
+  pulls it back.
+* **Lane direction** (road vehicles only, where the map's lanes are directed): ``wrong_way`` cost units
+  times the share of the robot's outline points on lanes none of which runs along its
+  heading (:meth:`~planner.drivable.DrivableMap.wrong_way_share`): it keeps the body out of the oncoming
+  lane, not just its centre. The goal term is about 1 unit per metre of progress (:mod:`planner.cost`).
+
+:class:`RoadCost` binds a map, the robot's body and the weights for one decision (the root's clearance
+is read once); :func:`map_terms` is the same as a plain function. ``planner/cost.py:evaluate`` calls
+``RoadCost.terms`` and the search treats an off-road node as it treats an overlap (reward 0, terminal).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from planner.types import RobotSpec
+
+
+@dataclass(frozen=True)
+class MapWeights:
+    margin: float = 0.1
+    """Clearance (m) the body keeps from the edge of the drivable area (absorbs the world's execution
+    error: highway-env's bicycle model slips a few cm per step from the planner's unicycle)."""
+    wrong_way: float = 3.0
+    """Cost per node heading against its lanes (0: no lane term). Used only when the map's lanes are
+    directed (the scenario says the robot is a road vehicle)."""
+    recover: float = 1.0
+    """Cost per metre of the body off the map, when the root is already off (steers it back)."""
+
+
+@dataclass(frozen=True)
+class MapTerms:
+    offroad: np.ndarray  # (K,) bool: over the limit (scored like an overlap)
+    cost: np.ndarray  # (K,) float: lane term (+ recovery term), added to the node's cost
+    clearance: np.ndarray  # (K,) smallest footprint clearance (m)
+
+
+def map_terms(drivable, states: np.ndarray, spec: RobotSpec, weights: MapWeights = MapWeights(),
+              limit: float | None = None) -> MapTerms:
+    """Off-road flags and lane cost of K robot states ``(K, 4)``. ``limit``: the clearance below which a
+    node is off-road (default ``weights.margin``)."""
+    limit = weights.margin if limit is None else float(limit)
+    lane_term = bool(weights.wrong_way) and drivable.directed
+    clearance, wrong = drivable.footprint_query(states, spec, wrong_way=lane_term)
+    offroad = clearance < limit
+    cost = weights.wrong_way * wrong if lane_term else np.zeros(len(clearance))
+    if limit < 0.0 and weights.recover:  # the root was off the map: pay for every metre still off
+        cost += weights.recover * np.maximum(-clearance, 0.0)
+    return MapTerms(offroad, cost, clearance)
+
+
+class RoadCost:
+    """:func:`map_terms` for one decision: the limit comes from the root's clearance (see module doc)."""
+
+    def __init__(self, drivable, spec: RobotSpec, root: np.ndarray, weights: MapWeights = MapWeights()):
+        self.map, self.spec, self.weights = drivable, spec, weights
+        self.root_clearance = float(drivable.footprint_clearance(np.asarray(root, dtype=float)[None], spec)[0])
+        self.limit = min(weights.margin, self.root_clearance - 1e-6)
+
+    def terms(self, states: np.ndarray) -> MapTerms:
+        return map_terms(self.map, states, self.spec, self.weights, self.limit)
