@@ -69,7 +69,8 @@ class Lane:
 class DrivableMap:
     """Rasterised drivable area (see the module doc). Build one with :meth:`from_shapes`."""
 
-    def __init__(self, clearance, directions, origin, resolution: float, lanes=(), areas=(), cap: float = 3.0):
+    def __init__(self, clearance, directions, origin, resolution: float, lanes=(), areas=(), cap: float = 3.0,
+                 kerb: bool = True):
         self.clearance = np.ascontiguousarray(clearance, dtype=np.float32)
         self.directions = np.ascontiguousarray(directions, dtype=np.uint16)
         if self.clearance.shape != self.directions.shape or self.clearance.ndim != 2:
@@ -81,6 +82,10 @@ class DrivableMap:
         self.cap = float(cap)
         self.directed = any(lane.directed for lane in self.lanes)
         """Whether any lane says which way to drive (a lane-direction term makes sense)."""
+        self.kerb = bool(kerb)
+        """Whether the edge is a kerb the robot may not cross (roads: the planners treat leaving the map
+        as they treat an overlap) or the drawn edge of a shared pedestrian space (crossing it is a cost,
+        so the robot can still step out of a crowd's way): :mod:`planner.map_cost`."""
         self._flat = self.clearance.astype(np.float64).ravel()
         self._dir_flat = self.directions.ravel()
         self._inv = 1.0 / self.resolution
@@ -88,9 +93,9 @@ class DrivableMap:
     # -- construction --------------------------------------------------------------------------
     @classmethod
     def from_shapes(cls, lanes=(), areas=(), *, resolution: float = 0.2, margin: float = 5.0,
-                    bounds=None, cap: float = 3.0) -> "DrivableMap":
+                    bounds=None, cap: float = 3.0, kerb: bool = True) -> "DrivableMap":
         """Rasterise lanes and area polygons. ``bounds`` ``(xmin, ymin, xmax, ymax)`` crops the grid
-        (default: the shapes' extent plus ``margin``)."""
+        (default: the shapes' extent plus ``margin``). ``kerb``: see :attr:`kerb`."""
         lanes, areas = tuple(lanes), tuple(np.asarray(a, dtype=float).reshape(-1, 2) for a in areas)
         if not lanes and not areas:
             raise ValueError("a drivable map needs at least one lane or area")
@@ -115,7 +120,7 @@ class DrivableMap:
         # side); the distance transform is right there, to within a cell: take the larger
         depth = np.maximum(comp, _inside_depth(inside, res, cap))
         clearance = np.where(inside, depth, comp)
-        return cls(clearance, dirs, lo, res, lanes, areas, cap)
+        return cls(clearance, dirs, lo, res, lanes, areas, cap, kerb)
 
     # -- queries -------------------------------------------------------------------------------
     @property

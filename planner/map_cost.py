@@ -5,6 +5,11 @@
   root itself is already that close or off the map (the world put the robot there), the limit is the
   root's own clearance: the search may not go further off, and ``recover`` (cost per metre off the map)
   pulls it back.
+* **Soft edge** (maps whose edge is no kerb, ``DrivableMap.kerb`` False: the drawn edge of a shared
+  pedestrian space): nothing is off-road; ``soft`` cost units per metre the body comes closer to the
+  edge than ``margin`` (or goes beyond it), so the robot keeps inside but can still step out of a crowd's
+  way. On a plaza walked through by a crossing crowd the hard limit left the robot pinned at the edge
+  (docs/road.md).
 * **Lane direction** (road vehicles only, where the map's lanes are directed): ``wrong_way`` cost units
   times the share of the robot's outline points on lanes none of which runs along its
   heading (:meth:`~planner.drivable.DrivableMap.wrong_way_share`): it keeps the body out of the oncoming
@@ -34,6 +39,8 @@ class MapWeights:
     directed (the scenario says the robot is a road vehicle)."""
     recover: float = 1.0
     """Cost per metre of the body off the map, when the root is already off (steers it back)."""
+    soft: float = 2.0
+    """Cost per metre inside the margin or beyond the edge, on maps without a kerb (``kerb`` False)."""
 
 
 @dataclass(frozen=True)
@@ -50,8 +57,11 @@ def map_terms(drivable, states: np.ndarray, spec: RobotSpec, weights: MapWeights
     limit = weights.margin if limit is None else float(limit)
     lane_term = bool(weights.wrong_way) and drivable.directed
     clearance, wrong = drivable.footprint_query(states, spec, wrong_way=lane_term)
-    offroad = clearance < limit
     cost = weights.wrong_way * wrong if lane_term else np.zeros(len(clearance))
+    if not drivable.kerb:  # a shared space's drawn edge: a cost, never a limit
+        cost += weights.soft * np.maximum(weights.margin - clearance, 0.0)
+        return MapTerms(np.zeros(len(clearance), dtype=bool), cost, clearance)
+    offroad = clearance < limit
     if limit < 0.0 and weights.recover:  # the root was off the map: pay for every metre still off
         cost += weights.recover * np.maximum(-clearance, 0.0)
     return MapTerms(offroad, cost, clearance)

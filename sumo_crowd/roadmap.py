@@ -8,7 +8,9 @@ SUMO (read with sumolib, cached per network file and scenario settings):
   road vehicle (``ScenarioSpec.road_vehicle``: it should drive with the lanes' direction);
 * in shared spaces, where the robot's lanes also carry pedestrians, the walking areas joining them
   (junction plazas) are drivable too, in any direction. Pedestrian-only sidewalks, crossings and the
-  walking areas between them are not.
+  walking areas between them are not;
+* the edge is a kerb (a hard limit for the planners) for a road vehicle, and a soft edge in a shared
+  space (``DrivableMap.kerb``, :mod:`planner.map_cost`).
 
 A user's own network (``--scenario-file``) gets its map the same way.
 """
@@ -55,7 +57,8 @@ def _sumo_map_cached(net_file: str, _mtime: int, vclass: str, road_vehicle: bool
     from sumo_crowd.build import read_net
 
     lanes, areas = sumo_shapes(read_net(net_file), vclass, road_vehicle)
-    return DrivableMap.from_shapes(lanes, areas, resolution=SUMO_RESOLUTION) if lanes else None
+    # a road vehicle's lanes end at a kerb; a shared space's edge is only where the network was drawn
+    return DrivableMap.from_shapes(lanes, areas, resolution=SUMO_RESOLUTION, kerb=road_vehicle) if lanes else None
 
 
 def sumo_shapes(net, vclass: str, road_vehicle: bool) -> tuple[list[Lane], list[np.ndarray]]:

@@ -47,6 +47,22 @@ def test_a_root_off_the_map_may_not_get_worse_and_is_pulled_back():
     assert t.cost[0] > t.cost[2] == 0.0  # recovery: each metre still off costs
 
 
+def test_a_shared_space_edge_is_a_cost_not_a_limit():
+    """Without a kerb (a shared plaza's drawn edge) nothing is off-road, and the cost grows with the depth
+    inside the margin and beyond the edge; the same shapes with a kerb flag the body off the map."""
+    lane = [Lane(np.array([[-20.0, 0.0], [20.0, 0.0]]), 4.0, directed=False)]
+    soft = DrivableMap.from_shapes(lane, resolution=0.2, kerb=False)
+    hard = DrivableMap.from_shapes(lane, resolution=0.2)
+    states = np.array([[0.0, 0.0, 0.0, 1.0], [0.0, -1.5, 0.0, 1.0], [0.0, -2.5, 0.0, 1.0]])
+    w = MapWeights(margin=0.1, soft=2.0)
+    t = map_terms(soft, states, SPEC, w)
+    assert not t.offroad.any()
+    assert t.cost[0] == 0.0 < t.cost[1] < t.cost[2]
+    np.testing.assert_allclose(t.cost, 2.0 * np.maximum(0.1 - t.clearance, 0.0))
+    assert map_terms(hard, states, SPEC, w).offroad.tolist() == [False, True, True]
+    assert not RoadCost(soft, SPEC, states[2], w).terms(states).offroad.any()  # nor from a root beyond it
+
+
 def drive(planner, obs_of, state, steps, spec=SPEC):
     """Closed loop on the unicycle: the states the robot went through."""
     states = [state]

@@ -22,7 +22,7 @@ def test_crosswalk_map_is_the_carriageway_not_the_sidewalks():
     pts = np.array([spec.robot_start[:2], spec.goal, (0.0, 0.0), (0.0, 3.0), (10.0, -4.75), (0.0, -4.5), (10.0, 6.0)])
     assert m.contains(pts).tolist() == [True, True, True, True, False, False, False]
     # the road's lanes run both ways: driving west in the eastbound (south) lane is the wrong way
-    assert m.directed
+    assert m.directed and m.kerb  # a road vehicle's carriageway ends at a kerb
     states = np.array([[10.0, -1.75, 0.0, 1.0], [10.0, -1.75, math.pi, 1.0], [10.0, 1.75, math.pi, 1.0]])
     assert m.wrong_way(states).tolist() == [False, True, False]
 
@@ -30,12 +30,12 @@ def test_crosswalk_map_is_the_carriageway_not_the_sidewalks():
 def test_shared_spaces_add_their_walking_areas_and_any_direction():
     spec = get_scenario("circle_crossing")
     m = sumo_map(spec)
-    assert not m.directed and m.areas
+    assert not m.directed and m.areas and not m.kerb  # a shared plaza's drawn edge is a cost, not a limit
     # the plaza beside the robot's lanes (|y| > 3 m) is drivable; the pedestrian-only arms are not
     assert m.contains(np.array([[0.0, 4.0], [0.0, -4.0], [0.0, 9.0], [6.5, 6.5]])).tolist() == [True, True, False, False]
     # mixed_traffic: a shared street, so its junction's walking area is in, and its lanes are directed
     mixed = sumo_map(get_scenario("mixed_traffic"))
-    assert mixed.directed and mixed.areas
+    assert mixed.directed and mixed.areas and mixed.kerb
     assert mixed.contains(np.array([[-4.0, -4.0], [-6.0, -4.5], [-10.0, -5.0]])).tolist() == [True, False, False]
 
 
