@@ -56,11 +56,22 @@ def check_out_dir(res: ResultsDir, config: BatchConfig, resume: bool) -> dict | 
     if old.get("config") != config.identity():
         diff = sorted(k for k in set(old.get("config", {})) | set(config.identity())
                       if old.get("config", {}).get(k) != config.identity().get(k))
+        if resume and _grows(old.get("config", {}), config):
+            return old  # the same batch with more seeds: the first ones are the same (episode_seeds)
         raise UserError(f"{res.root} holds a batch with another configuration (differs in: {', '.join(diff)}); "
                         "choose another --out (finished work is never overwritten)")
     if not resume:
         raise UserError(f"{res.root} already holds this batch; pass --resume to continue it, or choose another --out")
     return old
+
+
+def _grows(old_config: dict, config: BatchConfig) -> bool:
+    """Whether ``config`` is ``old_config`` with more episodes per (scenario, planner): resuming it runs
+    only the new seeds, since the first n episode seeds are the same for any count."""
+    new = config.identity()
+    rest = {k for k in set(old_config) | set(new) if k != "episodes"}
+    return (all(old_config.get(k) == new.get(k) for k in rest)
+            and isinstance(old_config.get("episodes"), int) and config.episodes > old_config["episodes"])
 
 
 def run_batch(config: BatchConfig, specs: dict[str, Any], out: str | Path, *, workers: int = 1,

@@ -165,6 +165,26 @@ def test_other_configuration_in_out_dir_is_refused(tmp_path):
     assert sorted(p.name for p in (out / "rows").rglob("*")) == before
 
 
+def test_resume_with_more_episodes_grows_the_batch_and_keeps_the_first_seeds(tmp_path):
+    out = tmp_path / "out"
+    small = BatchConfig(("a",), ("p1",), 2, seed=3)
+    _run(small, out, workers=1)
+    res = ResultsDir(out)
+    kept = {t: res.row_path(t).read_bytes() for t in plan_tasks(small)}
+    big = BatchConfig(("a",), ("p1",), 4, seed=3)
+    with pytest.raises(UserError, match="--resume|another configuration"):
+        _run(big, out)
+    r = _run(big, out, resume=True)
+    assert r.skipped == len(kept) and r.ran == len(plan_tasks(big)) - len(kept)
+    assert all(res.row_path(t).read_bytes() == b for t, b in kept.items())
+    ep = pd.read_parquet(out / "episodes.parquet")
+    assert sorted(ep.seed) == sorted(episode_seeds(3, 4))
+    manifest = json.loads((out / "manifest.json").read_text())
+    assert manifest["config"]["episodes"] == 4 and len(manifest["runs"]) == 2
+    with pytest.raises(UserError, match="another configuration"):  # fewer is not the same batch
+        _run(small, out, resume=True)
+
+
 def test_atomic_write_keeps_old_file_when_write_fails(tmp_path, monkeypatch):
     target = tmp_path / "rows" / "x.json"
     atomic_write_bytes(target, b"old")
