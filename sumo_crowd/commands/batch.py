@@ -52,6 +52,9 @@ def add_batch_arguments(p: argparse.ArgumentParser, *, require_out: bool = True)
                    help="number format of the mcts-rnn* predictor's decoder step (default auto; kept on --resume)")
     p.add_argument("--preset", choices=PRESET_NAMES, default=None,
                    help="the MCTS planners' configuration: default or paper (Eiffert et al. 2020 exactly); kept on --resume")
+    p.add_argument("--no-map", action="store_true",
+                   help="the planners ignore the drivable map (the paper's cost; offroad_share is still measured); "
+                        "kept on --resume")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
 
 
@@ -199,6 +202,8 @@ def config_from_args(args):
             options["preset"] = args.preset
     elif old is not None and "preset" in old.planner_options:
         options["preset"] = old.planner_options["preset"]
+    if getattr(args, "no_map", False) or (old is not None and old.planner_options.get("use_map") is False):
+        options["use_map"] = False
     if "checkpoint" not in options:
         _note_default_checkpoints(specs, info, planners)
     if getattr(args, "sarl_checkpoint", None) is not None:

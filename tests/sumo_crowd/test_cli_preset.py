@@ -44,3 +44,20 @@ def test_batch_preset_is_recorded_and_kept_on_resume(tmp_path, monkeypatch):
     resumed = build_parser().parse_args(["batch", "--out", str(tmp_path), "--resume", "--iterations", "3"])
     cfg2, _, _ = config_from_args(resumed)
     assert cfg2.planner_options["preset"] == "paper" and cfg2.planner_options["iterations"] == 3
+
+
+def test_batch_no_map_is_recorded_kept_on_resume_and_reaches_the_planner(tmp_path, monkeypatch):
+    from sumo_crowd import batch
+
+    args = build_parser().parse_args(["batch", "--scenarios", "crosswalk", "--planners", "mcts-cv", "--out",
+                                      str(tmp_path), "--no-map", "--iterations", "2"])
+    cfg, _, _ = config_from_args(args)
+    assert cfg.planner_options["use_map"] is False
+    assert make_planner("mcts-cv", **{k: v for k, v in cfg.planner_options.items()}).config.use_map is False
+    plain, _, _ = config_from_args(build_parser().parse_args(["batch", "--scenarios", "crosswalk", "--planners",
+                                                             "mcts-cv", "--out", str(tmp_path / "b")]))
+    assert "use_map" not in plain.planner_options
+    monkeypatch.setattr(batch, "load_config", lambda out: cfg)
+    (tmp_path / "manifest.json").write_text("{}")
+    resumed = build_parser().parse_args(["batch", "--out", str(tmp_path), "--resume"])
+    assert config_from_args(resumed)[0].planner_options["use_map"] is False
