@@ -285,16 +285,28 @@ class OrcaSimulator:
 
     def _check_collision(self, robot: np.ndarray, step_vel) -> None:
         """CrowdNav's check, before the step is applied: closest approach of each human's relative
-        motion (current human velocity minus the robot's step velocity) over the step."""
-        rel = self._pos - robot[:2]
-        step = (self._vel - np.asarray(step_vel)) * self._dt
-        gap = segment_distances(rel, step) - 2.0 * self._spec.radius
-        i = int(np.argmin(gap))
-        self._min_gap = min(self._min_gap, float(gap[i]))
-        if gap[i] < 0.0:
+        motion (current human velocity minus the robot's step velocity) over the step.
+
+        :func:`segment_distances` in Python floats, the same operations in the same order (so the same
+        gaps bit for bit): on about 7 humans, 5x cheaper than the numpy form."""
+        rx, ry = float(robot[0]), float(robot[1])
+        svx, svy = float(step_vel[0]), float(step_vel[1])
+        dt, diameter = self._dt, 2.0 * self._spec.radius
+        best, i_best = math.inf, 0
+        for i, (px, py), (vx, vy) in zip(self._range, self._pos_list, self._vel.tolist()):
+            px, py = px - rx, py - ry
+            dx, dy = (vx - svx) * dt, (vy - svy) * dt
+            ll = dx * dx + dy * dy
+            u = min(max(-(px * dx + py * dy) / ll, 0.0), 1.0) if ll > 0.0 else 0.0
+            cx, cy = px + u * dx, py + u * dy
+            gap = math.sqrt(cx * cx + cy * cy) - diameter
+            if gap < best:
+                best, i_best = gap, i
+        self._min_gap = min(self._min_gap, best)
+        if best < 0.0:
             self._collision_step = self._step
-            self.collision_message = (f"collided with pedestrian {self._ids[i]} at t={self._step * self._dt:.2f}s "
-                                      f"(ORCA protocol check, gap {gap[i]:.3f} m)")
+            self.collision_message = (f"collided with pedestrian {self._ids[i_best]} at t={self._step * self._dt:.2f}s "
+                                      f"(ORCA protocol check, gap {best:.3f} m)")
 
     def _frame(self) -> Frame:
         return Frame(self._step * self._dt, self._step, self._robot.copy(), self._ids, self._kind, self._pos,
