@@ -39,6 +39,20 @@ class Frame:
     goal: np.ndarray | None = None
 
 
+
+def fast_frame(t, step, robot, ids, kind, pos, vel, heading, size, goal=None) -> Frame:
+    """``Frame(t, step, ...)`` without the frozen dataclass's generated ``__init__`` (one
+    ``object.__setattr__`` call per field): the same instance at a third of the cost, for worlds
+    that build one every control step (tests check it matches ``Frame(...)`` field for field)."""
+    frame = _new(Frame)
+    d = frame.__dict__
+    d["t"], d["step"], d["robot"], d["ids"], d["kind"] = t, step, robot, ids, kind
+    d["pos"], d["vel"], d["heading"], d["size"], d["goal"] = pos, vel, heading, size, goal
+    return frame
+
+
+_new = object.__new__
+
 @runtime_checkable
 class Simulator(Protocol):
     """start -> (apply -> advance)* -> close.

@@ -40,7 +40,7 @@ import numpy as np
 
 from planner.types import HOLONOMIC, PED_RADIUS, PEDESTRIAN, UNICYCLE, Action, ActionSet, RobotSpec
 from sumo_crowd.errors import SimulationError, UserError
-from sumo_crowd.sim.base import Frame
+from sumo_crowd.sim.base import Frame, fast_frame
 from sumo_crowd.sim.orca_scenes import OrcaSpec, Scene, generate_scene, make_orca_scenario
 
 INSTALL_HINT = "pip install -e '.[orca]'"
@@ -309,8 +309,8 @@ class OrcaSimulator:
                                       f"(ORCA protocol check, gap {best:.3f} m)")
 
     def _frame(self) -> Frame:
-        return Frame(self._step * self._dt, self._step, self._robot.copy(), self._ids, self._kind, self._pos,
-                     self._vel, self._heading, self._size, self._human_goal)
+        return fast_frame(self._step * self._dt, self._step, self._robot.copy(), self._ids, self._kind, self._pos,
+                          self._vel, self._heading, self._size, self._human_goal)
 
 
 _IDLE = Action(0.0, 0.0)

@@ -1,0 +1,23 @@
+"""The per-step constructors that skip the frozen dataclasses' generated __init__ build the same objects."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from sumo_crowd.sim.base import Frame, fast_frame
+
+
+def test_fast_frame_is_a_frame_field_for_field():
+    args = dict(t=0.5, step=2, robot=np.arange(4.0), ids=("h0", "h1"), kind=np.zeros(2, np.int8),
+                pos=np.ones((2, 2)), vel=np.zeros((2, 2)), heading=np.ones(2), size=np.full((2, 2), 0.6),
+                goal=np.full((2, 2), 3.0))
+    fast, slow = fast_frame(**args), Frame(**args)
+    assert type(fast) is Frame and set(vars(fast)) == {f.name for f in dataclasses.fields(Frame)}
+    for f in dataclasses.fields(Frame):
+        assert getattr(fast, f.name) is getattr(slow, f.name) is args[f.name]
+    assert fast_frame(*list(args.values())[:-1]).goal is None  # the same default
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        fast.t = 1.0
