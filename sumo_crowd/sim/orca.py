@@ -173,10 +173,10 @@ class OrcaSimulator:
         self._robot_vel = (0.0, 0.0)
         if with_robot:  # facing the goal, at the scenario's start speed (the humans see it moving so)
             h, v0 = math.atan2(d[1], d[0]), min(max(float(spec.robot_start_speed), 0.0), float(spec.v_max))
-            self._robot = np.array([*scene.robot_start, h, v0], dtype=float)
+            self._robot = (float(scene.robot_start[0]), float(scene.robot_start[1]), h, v0)
             self._robot_vel = (v0 * math.cos(h), v0 * math.sin(h))
         else:
-            self._robot = np.full(4, np.nan)
+            self._robot = (math.nan,) * 4
         self._robot_in_rvo = with_robot and spec.robot_visible
         # a human and the robot can close in by at most this much over one step (both at full speed)
         self._reach2 = (2.0 * spec.radius + (spec.v_pref + spec.v_max) * self._dt + 1e-6) ** 2
@@ -198,13 +198,14 @@ class OrcaSimulator:
         if sim is None:
             raise SimulationError("OrcaSimulator.advance() before start()")
         n, robot = self._n, self._robot
+        rx, ry = robot[0], robot[1]
         if self._robot_in_rvo:  # the humans see the robot where it is, moving as it moved last step
-            rx, ry = float(robot[0]), float(robot[1])
             sim.set_agent_position(n, (rx, ry))
             sim.set_agent_velocity(n, self._robot_vel)
             if self._robot_mode == "sumo":
                 sim.set_agent_pref_velocity(n, self._robot_pref(robot))
-        rx, ry = (float(robot[0]), float(robot[1])) if self._with_robot else (math.inf, math.inf)
+        if not self._with_robot:
+            rx = ry = math.inf
         # preferred velocities (preferred_velocities() in scalars) and the nearest human's squared distance
         set_pref = sim.set_agent_pref_velocity
         near2 = math.inf
@@ -251,45 +252,44 @@ class OrcaSimulator:
         self._rvo = None
 
     # -- helpers ----------------------------------------------------------------------------
-    def _robot_pref(self, robot: np.ndarray) -> tuple[float, float]:
-        g = self.goal - robot[:2]
+    def _robot_pref(self, robot: tuple) -> tuple[float, float]:
+        g = self.goal - np.array(robot[:2])
         return tuple((g / max(float(np.hypot(g[0], g[1])), 1.0)).tolist())
 
-    def _robot_motion(self, robot: np.ndarray):
+    def _robot_motion(self, robot: tuple):
         """(next state, step velocity) of the robot under the pending action; (None, None) when the
         shared RVO2 step gives it (ORCA drives a visible robot)."""
         if self._robot_mode == "sumo":
             if self._robot_in_rvo:
                 return None, None
-            v = per_human_velocities(self._spec, robot[None, :2], np.array([self._robot_vel]),
+            v = per_human_velocities(self._spec, np.array([robot[:2]]), np.array([self._robot_vel]),
                                      np.array([self._robot_pref(robot)]), self._pos, self._vel)[0]
             return self._holonomic(robot, v)
         a = self._action
         if a.velocity is not None:
             return self._holonomic(robot, a.velocity)
-        x, y, h, v = robot.tolist()
+        x, y, h, v = robot
         h = (h + float(a.yaw) + math.pi) % (2.0 * math.pi) - math.pi
         v = min(max(v + float(a.accel), 0.0), self.robot_spec.v_max)
         vx, vy = v * math.cos(h), v * math.sin(h)
-        return np.array([x + vx * self._dt, y + vy * self._dt, h, v]), (vx, vy)
+        return (x + vx * self._dt, y + vy * self._dt, h, v), (vx, vy)
 
-    def _holonomic(self, robot: np.ndarray, velocity):
+    def _holonomic(self, robot: tuple, velocity):
         vx, vy = float(velocity[0]), float(velocity[1])
         speed = math.hypot(vx, vy)
         v_max = self.robot_spec.v_max
         if speed > v_max:
             vx, vy, speed = vx * v_max / speed, vy * v_max / speed, v_max
-        heading = math.atan2(vy, vx) if speed > 1e-9 else float(robot[2])
-        x, y = float(robot[0]) + vx * self._dt, float(robot[1]) + vy * self._dt
-        return np.array([x, y, heading, speed]), (vx, vy)
+        heading = math.atan2(vy, vx) if speed > 1e-9 else robot[2]
+        return (robot[0] + vx * self._dt, robot[1] + vy * self._dt, heading, speed), (vx, vy)
 
-    def _check_collision(self, robot: np.ndarray, step_vel) -> None:
+    def _check_collision(self, robot: tuple, step_vel) -> None:
         """CrowdNav's check, before the step is applied: closest approach of each human's relative
         motion (current human velocity minus the robot's step velocity) over the step.
 
         :func:`segment_distances` in Python floats, the same operations in the same order (so the same
         gaps bit for bit): on about 7 humans, 5x cheaper than the numpy form."""
-        rx, ry = float(robot[0]), float(robot[1])
+        rx, ry = robot[0], robot[1]
         svx, svy = float(step_vel[0]), float(step_vel[1])
         dt, diameter = self._dt, 2.0 * self._spec.radius
         best, i_best = math.inf, 0
@@ -309,7 +309,7 @@ class OrcaSimulator:
                                       f"(ORCA protocol check, gap {best:.3f} m)")
 
     def _frame(self) -> Frame:
-        return fast_frame(self._step * self._dt, self._step, self._robot.copy(), self._ids, self._kind, self._pos,
+        return fast_frame(self._step * self._dt, self._step, np.array(self._robot), self._ids, self._kind, self._pos,
                           self._vel, self._heading, self._size, self._human_goal)
 
 
