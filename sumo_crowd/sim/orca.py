@@ -208,14 +208,16 @@ class OrcaSimulator:
         if not self._with_robot:
             rx = ry = math.inf
         # preferred velocities (preferred_velocities() in scalars) and the nearest human's squared distance
-        set_pref = sim.set_agent_pref_velocity
+        set_pref, sqrt = sim.set_agent_pref_velocity, math.sqrt
         near2 = math.inf
         for i, (gx, gy), (px, py) in zip(self._range, self._goal_list, self._pos_list):
             dx, dy = gx - px, gy - py
-            d = math.sqrt(dx * dx + dy * dy)
+            d = sqrt(dx * dx + dy * dy)
             set_pref(i, (dx / d, dy / d) if d > 1.0 else (dx, dy))
             qx, qy = px - rx, py - ry
-            near2 = min(near2, qx * qx + qy * qy)
+            q2 = qx * qx + qy * qy
+            if q2 < near2:
+                near2 = q2
         if self._with_robot:
             next_robot, step_vel = self._robot_motion(robot)
         sim.do_step()
