@@ -212,6 +212,25 @@ class Observation:
                 raise ValueError(f"Observation.{name} has shape {got}, expected {shape}")
 
 
+
+def fast_observation(t, robot, goal, robot_history, agent_ids, agent_kind, agent_pos, agent_vel, agent_heading,
+                     agent_size, agent_history, robot_spec, agent_goal, map) -> Observation:
+    """``Observation(...)`` with every field given, without the frozen dataclass's generated
+    ``__init__`` (one ``object.__setattr__`` call per field): the same instance at about a quarter of
+    the cost, for observers that build one every control step (tests check it matches
+    ``Observation(...)`` field for field)."""
+    obs = _new(Observation)
+    d = obs.__dict__
+    d["t"], d["robot"], d["goal"], d["robot_history"], d["agent_ids"] = t, robot, goal, robot_history, agent_ids
+    d["agent_kind"], d["agent_pos"], d["agent_vel"] = agent_kind, agent_pos, agent_vel
+    d["agent_heading"], d["agent_size"], d["agent_history"] = agent_heading, agent_size, agent_history
+    d["robot_spec"], d["agent_goal"], d["map"] = robot_spec, agent_goal, map
+    return obs
+
+
+_new = object.__new__
+
+
 @dataclass(frozen=True)
 class PlannerContext:
     """What a planner is told once per episode (before the first ``plan``)."""

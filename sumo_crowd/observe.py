@@ -15,7 +15,7 @@ import math
 
 import numpy as np
 
-from planner.types import DEFAULT_HISTORY, Observation, RobotSpec
+from planner.types import DEFAULT_HISTORY, Observation, RobotSpec, fast_observation
 
 
 class Observer:
@@ -146,7 +146,7 @@ class Observer:
             # rows 0..n-1: rows[sel] == sel; take the rows whole, then the window (a view of the copy)
             hist = self._buf.take(sel if rows is self._last_rows else rows[sel], axis=0)[:, window]
             agoal = None if fgoal is None else _take(fgoal, sel, _F64)
-        return Observation(
+        return fast_observation(
             t=float(frame.t),
             robot=robot,
             goal=_copy(goal, _F64),
