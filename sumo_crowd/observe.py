@@ -100,7 +100,8 @@ class Observer:
         buf = self._buf
         n = len(ids)
         if n:
-            buf[:n, both] = np.reshape(frame.pos, (n, 1, 2))
+            pos = frame.pos
+            buf[:n, both] = (pos if type(pos) is np.ndarray else np.asarray(pos, dtype=float)).reshape(n, 1, 2)
         if len(self._row_ids) > n:  # agents seen before but absent now: a gap in their history
             buf[n : len(self._row_ids), both] = np.nan
         self._robot_buf[both] = frame.robot[:2]
