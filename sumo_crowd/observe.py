@@ -125,11 +125,17 @@ class Observer:
         near = None
         fgoal = getattr(frame, "goal", None)  # privileged agent goals, where the world knows them
         if n and math.isfinite(rx) and math.isfinite(ry):
-            d = pos - robot[:2]
-            d *= d
-            near = d.sum(axis=1) <= self._r2
-            if np.count_nonzero(near) == n:
-                near = None
+            r2 = self._r2
+            if n <= _SCALAR_SENSING:  # Python floats: the same operations (so the same bits), no numpy call cost
+                inside = [(x - rx) * (x - rx) + (y - ry) * (y - ry) <= r2 for x, y in pos.tolist()]
+                if not all(inside):
+                    near = np.array(inside)
+            else:
+                d = pos - robot[:2]
+                d *= d
+                near = d.sum(axis=1) <= r2
+                if np.count_nonzero(near) == n:
+                    near = None
         if near is None:  # everyone sensed: the frame's arrays, copied (a planner never aliases the frame)
             agent_ids = ids
             kind, apos, vel = _copy(frame.kind, _I8), _copy(pos, _F64), _copy(frame.vel, _F64)
@@ -173,6 +179,8 @@ class Observer:
 
 
 _DEFAULT_SPEC = RobotSpec()
+_SCALAR_SENSING = 16
+"""Frames of at most this many agents are range-tested in Python floats (faster than numpy below about 24)."""
 _F64, _I8 = np.dtype(np.float64), np.dtype(np.int8)
 
 
