@@ -19,10 +19,15 @@ Parts:
                  velocity read back (no Frame, no collision check, no observation);
 * ``per_human``  the protocol read literally, as CrowdNav runs it: one RVO2 simulation per human (itself
                  plus everyone else, the others' preferred velocities zero), all positions and velocities
-                 set into each every step, one ``do_step()`` per human.
+                 set into each every step, one ``do_step()`` per human;
+* ``floor``      only the library calls the world cannot do without, its own inputs replayed (taken from
+                 its frames before timing): the robot's position and velocity set, the recorded preferred
+                 velocities set, ``do_step()``, the humans' velocities read back; the robot's neighbour
+                 search off, as in the world. What any Python wrapper of pyrvo pays per step at least.
 
 Keys: ``overhead_ratio`` = loop / raw (the aim: at most 1.25), ``world_ratio`` = world / raw,
-``per_human_vs_raw`` = per_human / raw (what sharing one simulation saves). Final line: ``RESULT {json}``.
+``per_human_vs_raw`` = per_human / raw (what sharing one simulation saves), ``floor_vs_raw`` = floor /
+raw (the least ``world_ratio`` a Python world can reach). Final line: ``RESULT {json}``.
 """
 
 from __future__ import annotations
@@ -34,7 +39,7 @@ import os
 import statistics
 import time
 
-PARTS = ("raw", "world", "loop", "per_human")
+PARTS = ("raw", "world", "loop", "per_human", "floor")
 STEPS = 96
 
 
@@ -165,6 +170,53 @@ def run_per_human(spec, seeds, actions):
     return cpu, steps
 
 
+def _world_inputs(spec, seed, actions):
+    """Per control step, what the world hands RVO2, from its frames: the robot's (x, y) and velocity (as
+    it moved last step), and the humans' preferred velocities."""
+    from sumo_crowd.sim.orca import OrcaSimulator
+
+    sim = OrcaSimulator()
+    frame = sim.start(spec, seed)
+    steps = []
+    for a in actions:
+        x, y, h, v = frame.robot.tolist()
+        prefs = []
+        for (gx, gy), (px, py) in zip(frame.goal.tolist(), frame.pos.tolist()):
+            dx, dy = gx - px, gy - py
+            d = math.sqrt(dx * dx + dy * dy)
+            prefs.append((dx / d, dy / d) if d > 1.0 else (dx, dy))
+        steps.append(((x, y), (v * math.cos(h), v * math.sin(h)), prefs))
+        sim.apply(a)
+        frame = sim.advance()
+    sim.close()
+    return steps
+
+
+def run_floor(spec, seeds, actions, inputs):
+    import pyrvo
+
+    cpu, steps = 0.0, 0
+    for seed in seeds:
+        params, _, n, _, pos, x, y, _ = _plain(spec, seed)
+        sim = pyrvo.RVOSimulator(spec.control_dt, *params)
+        for p in pos:
+            sim.add_agent(tuple(p), *params, (0.0, 0.0))
+        sim.add_agent((x, y), *params, (0.0, 0.0))
+        sim.set_agent_max_neighbors(n, 0)
+        humans, set_pref, get_vel = range(n), sim.set_agent_pref_velocity, sim.get_agent_velocity
+        t0 = time.process_time()
+        for robot_xy, robot_vel, prefs in inputs[seed]:
+            sim.set_agent_position(n, robot_xy)
+            sim.set_agent_velocity(n, robot_vel)
+            for i, p in zip(humans, prefs):
+                set_pref(i, p)
+            sim.do_step()
+            vel = [get_vel(i).to_tuple() for i in humans]  # noqa: F841 - read back, as the world must
+        cpu += time.process_time() - t0
+        steps += len(actions)
+    return cpu, steps
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--scenario", default="orca_mixed")
@@ -178,6 +230,7 @@ def main() -> None:
     spec = make_orca_scenario(args.scenario)
     seeds = episode_seeds(0, args.seeds)
     actions = _actions(STEPS)
+    inputs = {seed: _world_inputs(spec, seed, actions) for seed in seeds}
     load0 = os.getloadavg()[0]
     per_step = {p: [] for p in PARTS}
     agents = 0
@@ -187,6 +240,8 @@ def main() -> None:
                 cpu, steps = run_raw(spec, seeds, actions)
             elif part == "per_human":
                 cpu, steps = run_per_human(spec, seeds, actions)
+            elif part == "floor":
+                cpu, steps = run_floor(spec, seeds, actions, inputs)
             else:
                 cpu, steps, agents = run_world(spec, seeds, actions, observe=part == "loop")
             per_step[part].append(cpu / steps)
@@ -208,6 +263,7 @@ def main() -> None:
         "overhead_ratio": round(ratio("loop", "raw"), 3),
         "world_ratio": round(ratio("world", "raw"), 3),
         "per_human_vs_raw": round(ratio("per_human", "raw"), 2),
+        "floor_vs_raw": round(ratio("floor", "raw"), 3),
         "load_avg_1min": [round(load0, 2), round(load1, 2)],
     }
     for k, v in result.items():
