@@ -212,7 +212,6 @@ class Observation:
                 raise ValueError(f"Observation.{name} has shape {got}, expected {shape}")
 
 
-
 def fast_observation(t, robot, goal, robot_history, agent_ids, agent_kind, agent_pos, agent_vel, agent_heading,
                      agent_size, agent_history, robot_spec, agent_goal, map) -> Observation:
     """``Observation(...)`` with every field given, without the frozen dataclass's generated

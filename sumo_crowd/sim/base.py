@@ -39,7 +39,6 @@ class Frame:
     goal: np.ndarray | None = None
 
 
-
 def fast_frame(t, step, robot, ids, kind, pos, vel, heading, size, goal=None) -> Frame:
     """``Frame(t, step, ...)`` without the frozen dataclass's generated ``__init__`` (one
     ``object.__setattr__`` call per field): the same instance at a third of the cost, for worlds
@@ -52,6 +51,7 @@ def fast_frame(t, step, robot, ids, kind, pos, vel, heading, size, goal=None) ->
 
 
 _new = object.__new__
+
 
 @runtime_checkable
 class Simulator(Protocol):

@@ -216,7 +216,7 @@ class OrcaSimulator:
             set_pref(i, (dx / d, dy / d) if d > 1.0 else (dx, dy))
             qx, qy = px - rx, py - ry
             q2 = qx * qx + qy * qy
-            if q2 < near2:
+            if q2 < near2:  # noqa: PLR1730 - cheaper than min() (measured, docs/orca.md "Speed")
                 near2 = q2
         if self._with_robot:
             next_robot, step_vel = self._robot_motion(robot)

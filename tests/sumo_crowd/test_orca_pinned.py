@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import dataclasses
 import hashlib
+import itertools
+import math
 from math import inf, nan
 
 import numpy as np
@@ -23,7 +25,7 @@ except ImportError:  # fail loudly: a skipped world test would hide a broken ext
 
 from planner.types import Action, ActionSet
 from sumo_crowd.observe import Observer
-from sumo_crowd.sim.orca import OrcaSimulator
+from sumo_crowd.sim.orca import OrcaSimulator, segment_distances
 from sumo_crowd.sim.orca_scenes import OrcaSpec, generate_scene, make_orca_scenario
 
 STEPS = 24
@@ -183,3 +185,28 @@ def test_trajectories_match_the_pinned_ones_bit_for_bit(name):
     assert stats["orca_collision_step"] == collision_step
     assert stats["orca_min_step_gap_m"] == min_gap
     assert digest == sha, "a frame, observation, message or stat changed in some step (values above agree)"
+
+
+@pytest.mark.parametrize("seed", [4, 11, 12])
+def test_the_worlds_collision_gaps_are_segment_distances_bit_for_bit(seed):
+    """The world's protocol check (Python floats) against :func:`segment_distances` (numpy) on its own
+    frames: the same smallest gap over the steps where a human is within reach."""
+    spec = make_orca_scenario("orca_mixed")
+    sim = OrcaSimulator()
+    frames = [sim.start(spec, seed)]
+    for a in actions("unicycle", seed) * 3:
+        sim.apply(a)
+        frames.append(sim.advance())
+    assert sim.collision_message is None
+    reach2 = (2.0 * spec.radius + (spec.v_pref + spec.v_max) * spec.control_dt + 1e-6) ** 2
+    best, checked = math.inf, 0
+    for a, b in itertools.pairwise(frames):
+        rel = a.pos - a.robot[:2]
+        if (rel * rel).sum(axis=1).min() > reach2:
+            continue
+        h, v = float(b.robot[2]), float(b.robot[3])  # the step's unicycle velocity
+        step = (a.vel - np.array([v * math.cos(h), v * math.sin(h)])) * spec.control_dt
+        best = min(best, float((segment_distances(rel, step) - 2.0 * spec.radius).min()))
+        checked += 1
+    assert checked >= 3
+    assert sim.stats()["orca_min_step_gap_m"] == best
