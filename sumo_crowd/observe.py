@@ -15,7 +15,7 @@ import math
 
 import numpy as np
 
-from planner.types import DEFAULT_HISTORY, Observation, RobotSpec
+from planner.types import DEFAULT_HISTORY, Observation, RobotSpec, fast_observation
 
 
 class Observer:
@@ -100,7 +100,8 @@ class Observer:
         buf = self._buf
         n = len(ids)
         if n:
-            buf[:n, both] = np.reshape(frame.pos, (n, 1, 2))
+            pos = frame.pos
+            buf[:n, both] = (pos if type(pos) is np.ndarray else np.asarray(pos, dtype=float)).reshape(n, 1, 2)
         if len(self._row_ids) > n:  # agents seen before but absent now: a gap in their history
             buf[n : len(self._row_ids), both] = np.nan
         self._robot_buf[both] = frame.robot[:2]
@@ -124,11 +125,17 @@ class Observer:
         near = None
         fgoal = getattr(frame, "goal", None)  # privileged agent goals, where the world knows them
         if n and math.isfinite(rx) and math.isfinite(ry):
-            d = pos - robot[:2]
-            d *= d
-            near = d.sum(axis=1) <= self._r2
-            if np.count_nonzero(near) == n:
-                near = None
+            r2 = self._r2
+            if n <= _SCALAR_SENSING:  # Python floats: the same operations (so the same bits), no numpy call cost
+                inside = [(x - rx) * (x - rx) + (y - ry) * (y - ry) <= r2 for x, y in pos.tolist()]
+                if not all(inside):
+                    near = np.array(inside)
+            else:
+                d = pos - robot[:2]
+                d *= d
+                near = d.sum(axis=1) <= r2
+                if np.count_nonzero(near) == n:
+                    near = None
         if near is None:  # everyone sensed: the frame's arrays, copied (a planner never aliases the frame)
             agent_ids = ids
             kind, apos, vel = _copy(frame.kind, _I8), _copy(pos, _F64), _copy(frame.vel, _F64)
@@ -146,7 +153,7 @@ class Observer:
             # rows 0..n-1: rows[sel] == sel; take the rows whole, then the window (a view of the copy)
             hist = self._buf.take(sel if rows is self._last_rows else rows[sel], axis=0)[:, window]
             agoal = None if fgoal is None else _take(fgoal, sel, _F64)
-        return Observation(
+        return fast_observation(
             t=float(frame.t),
             robot=robot,
             goal=_copy(goal, _F64),
@@ -172,6 +179,8 @@ class Observer:
 
 
 _DEFAULT_SPEC = RobotSpec()
+_SCALAR_SENSING = 16
+"""Frames of at most this many agents are range-tested in Python floats (faster than numpy below about 24)."""
 _F64, _I8 = np.dtype(np.float64), np.dtype(np.int8)
 
 
