@@ -42,6 +42,14 @@ def _init_worker() -> None:
     torch.set_num_threads(1)
 
 
+def _number(text: str):
+    """A planner option's value from the command line: an int if it reads as one, else a float."""
+    try:
+        return int(text)
+    except ValueError:
+        return float(text)
+
+
 def run_one(scenario: str, planner: str, seed: int, variant: str, budget: dict, extra: dict) -> dict:
     """One episode's summary row (also the worker entry)."""
     from sumo_crowd.episode import run_episode
@@ -50,9 +58,10 @@ def run_one(scenario: str, planner: str, seed: int, variant: str, budget: dict, 
     world = find_world(scenario)
     spec = world.make_scenario(scenario)
     sim = None if world.name == "sumo" else world.make_simulator()
-    options = dict(extra)
+    options = {k: v for k, v in extra.items() if k != "mcts"}
     if planner.startswith("mcts"):
         options.update(budget)
+        options.update(extra.get("mcts", {}))
     if variant == "nomap":
         options["use_map"] = False
     summary = run_episode(spec, planner, seed, sim=sim, planner_options=options).summary
@@ -111,6 +120,8 @@ def main(argv=None) -> int:
     budget.add_argument("--budget-ms", type=float, default=None, help="MCTS time budget per decision")
     ap.add_argument("--map-weights", default="", metavar="K=V,...",
                     help="planner.map_cost.MapWeights fields for the map variant, e.g. wrong_way=3,margin=0.2")
+    ap.add_argument("--options", default="", metavar="K=V,...",
+                    help="more planner options for the MCTS planners, e.g. lanes=1 (numbers; 0/1 for booleans)")
     ap.add_argument("--workers", type=int, default=1)
     ap.add_argument("--out", help="JSON-lines file of the episode rows (appended; reruns skip what is there)")
     args = ap.parse_args(argv)
@@ -134,9 +145,12 @@ def main(argv=None) -> int:
         if args.map_weights:
             fields = dict(kv.split("=", 1) for kv in args.map_weights.split(","))
             extra["map_weights"] = MapWeights(**{k: float(v) for k, v in fields.items()})
+        mcts_extra = {k: _number(v) for k, v in (kv.split("=", 1) for kv in args.options.split(",") if kv)}
     except (UserError, ValueError, TypeError) as exc:
         print(f"road_compare: error: {exc}", file=sys.stderr)
         return 2
+    if mcts_extra:
+        extra["mcts"] = mcts_extra
     budget = {"iterations": args.iterations} if args.iterations else (
         {"budget_ms": args.budget_ms} if args.budget_ms else {})
     seeds = range(args.first_seed, args.first_seed + args.episodes)
@@ -189,7 +203,7 @@ def main(argv=None) -> int:
                       f"{_pct(r['collision_rate'])}  {_pct(r['timeout_rate'])}  {ci:>20s}")
     print("RESULT " + json.dumps({
         "benchmark": "road_compare", "seeds": [seeds.start, seeds.stop - 1], **budget,
-        "map_weights": args.map_weights or "default", "workers": args.workers, "results": table,
+        "map_weights": args.map_weights or "default", "options": args.options, "workers": args.workers, "results": table,
         "wall_time_s": time.perf_counter() - wall0,
     }))
     return 0

@@ -97,6 +97,8 @@ def make_planner(name: str, *, budget_ms: float | None = None, iterations: int |
         safety = SAFETY_DEFAULT[name] if preset_safety is None else preset_safety
     if safety and name in SARL_PLANNERS:
         raise ValueError(f"{name} cannot wear the safety filter (it plans over SARL's own velocity actions)")
+    if kw.get("lanes") and name != "mcts-cv":
+        raise ValueError(f"option lanes (the lane-following predictor) applies to mcts-cv only, not {name}")
     planner = _build(name, budget_ms, iterations, seed, kw)
     if safety:
         from planner.safety_filter import SafetyFilter
@@ -116,8 +118,13 @@ def _build(name, budget_ms, iterations, seed, kw) -> Planner:
     from planner.mcts_planner import MCTSPlanner
 
     predictor = kw.pop("predictor", None)
+    lanes = bool(kw.pop("lanes", False))
     if name == "mcts-cv":
-        if predictor is None:
+        if predictor is None and lanes:  # vehicles follow the map's lanes (planner/predictors/lanes.py)
+            from planner.predictors.lanes import LanePredictor
+
+            predictor = LanePredictor()
+        elif predictor is None:
             from planner.predictors.constant_velocity import ConstantVelocityPredictor
 
             predictor = ConstantVelocityPredictor()
