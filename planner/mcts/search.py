@@ -32,6 +32,7 @@ import numpy as np
 from planner.braking import BrakingCheck, strongest_decel
 from planner.cost import SEFS, AgentDiscs, CostWeights, RewardScale, evaluate
 from planner.kinematics import unicycle_step
+from planner.gap_cost import GapCost
 from planner.map_cost import MapWeights, RoadCost
 from planner.mcts.prior import GoalPrior
 from planner.mcts.reuse import inheritance, replay
@@ -102,12 +103,19 @@ class SearchConfig:
     use_map: bool = True
     """Use the observation's drivable map (planner/map_cost.py) when it has one; False: the paper's cost."""
     map_weights: MapWeights = field(default_factory=MapWeights)
+    gap_weight: float = 0.0
+    """Gap acceptance (:mod:`planner.gap_cost`): cost of a node whose robot is within ``gap_reach`` of a
+    crossing vehicle's predicted position up to ``gap_s`` before or after the node's time; 0: off."""
+    gap_s: float = 1.5
+    gap_reach: float = 3.5
 
     def __post_init__(self):
         if self.reuse_charge not in ("calls", "nodes"):
             raise ValueError(f"reuse_charge must be 'calls' or 'nodes', got {self.reuse_charge!r}")
         if not 0.0 < self.reuse_share <= 1.0:
             raise ValueError(f"reuse_share must be in (0, 1], got {self.reuse_share}")
+        if self.gap_weight < 0 or self.gap_s < 0 or self.gap_reach <= 0:
+            raise ValueError("gap_weight and gap_s must be >= 0 and gap_reach > 0")
         if self.engine not in ENGINES:
             raise ValueError(f"unknown engine {self.engine!r}; valid: {', '.join(ENGINES)}")
         if self.sef not in SEFS:
@@ -157,6 +165,7 @@ class _Run:
     braking: BrakingCheck | None = None
     kind: np.ndarray | None = None
     road: RoadCost | None = None  # drivable map terms (planner/map_cost.py); None: no map / map off
+    gap: GapCost | None = None  # gap acceptance (planner/gap_cost.py); None: off
     predictor_s: float = 0.0
     setup_s: float = 0.0
     inherited: int = 0
@@ -246,11 +255,25 @@ class MCTS:
             kind=np.asarray(obs.agent_kind),
             braking=(cfg.braking or BrakingCheck(decel=strongest_decel(self.action_set.accels))) if cfg.ics else None,
             road=RoadCost(obs.map, self.spec, robot0, cfg.map_weights) if cfg.use_map and obs.map is not None else None,
+            gap=self._gap_cost(obs) if cfg.gap_weight > 0 else None,
         )
         if self._engine is not None:
             self._engine.start(self._run)
         self._run.setup_s = time.perf_counter() - t_setup
         return tree
+
+    def _gap_cost(self, obs: Observation) -> GapCost:
+        """The gap term over the predictor's paths of this decision (``decision_paths``, after ``root``),
+        else the agents at constant velocity."""
+        cfg, dt = self.config, self.spec.dt
+        n = obs.n_agents
+        paths = getattr(self.predictor, "decision_paths", None)
+        if paths is None or paths.shape[1] != n:
+            pos = np.nan_to_num(np.asarray(obs.agent_pos, dtype=float)).reshape(n, 2)
+            vel = np.nan_to_num(np.asarray(obs.agent_vel, dtype=float)).reshape(n, 2)
+            t = np.arange(cfg.max_depth + int(round(cfg.gap_s / dt)) + 1) * dt
+            paths = pos[None] + vel[None] * t[:, None, None]
+        return GapCost.from_paths(paths, obs.agent_kind, dt, cfg.gap_weight, cfg.gap_s, cfg.gap_reach)
 
     def select(self, k: int | None = None):
         """The next batch's selection (does not change the tree)."""
@@ -400,6 +423,8 @@ class MCTS:
         if run.road is not None:  # --- drivable map (planner/map_cost.py): off-road scores like an overlap ---
             terms = run.road.terms(nxt)
             cost, blocked = cost + terms.cost, blocked | terms.offroad
+        if run.gap is not None:  # gap acceptance (planner/gap_cost.py)
+            cost = cost + run.gap.terms(nxt, depth)
         if run.braking is not None and cfg.ttc_weight > 0.0:
             ttc = run.braking.time_to_collision(nxt, g.mu, ev.agent_vel, run.discs, self.spec)
             cost = cost + cfg.ttc_weight * (1.0 - ttc / run.braking.ttc_horizon)

@@ -206,6 +206,12 @@ class LanePredictor:
             self.last_matched[a] = ln
         return out
 
+    @property
+    def decision_paths(self) -> np.ndarray:
+        """``(horizon + 1, N, 2)`` the paths of the last :meth:`root` (the gap term reads them,
+        :mod:`planner.gap_cost`)."""
+        return self._path
+
     def root(self, obs: Observation) -> CVState:
         self._dt = float(obs.robot_spec.dt) if self.dt is None else self.dt
         self._path = self.paths(obs)
