@@ -41,6 +41,11 @@ class MapWeights:
     """Cost per metre of the body off the map, when the root is already off (steers it back)."""
     soft: float = 2.0
     """Cost per metre inside the margin or beyond the edge, on maps without a kerb (``kerb`` False)."""
+    oncoming: float = 0.0
+    """Road vehicles (directed lanes, a kerb): a node with more than this share of its body on lanes none
+    of which runs along its heading (the oncoming lanes; where lanes cross, in junctions, every direction
+    is allowed) is blocked like an off-road one; a root already further in may not go deeper. 0: off
+    (only the lane cost)."""
 
 
 @dataclass(frozen=True)
@@ -51,17 +56,21 @@ class MapTerms:
 
 
 def map_terms(drivable, states: np.ndarray, spec: RobotSpec, weights: MapWeights = MapWeights(),
-              limit: float | None = None) -> MapTerms:
+              limit: float | None = None, oncoming: float | None = None) -> MapTerms:
     """Off-road flags and lane cost of K robot states ``(K, 4)``. ``limit``: the clearance below which a
     node is off-road (default ``weights.margin``)."""
     limit = weights.margin if limit is None else float(limit)
-    lane_term = bool(weights.wrong_way) and drivable.directed
+    oncoming = weights.oncoming if oncoming is None else float(oncoming)
+    block = oncoming > 0.0 and drivable.directed and drivable.kerb
+    lane_term = (bool(weights.wrong_way) or block) and drivable.directed
     clearance, wrong = drivable.footprint_query(states, spec, wrong_way=lane_term)
-    cost = weights.wrong_way * wrong if lane_term else np.zeros(len(clearance))
+    cost = weights.wrong_way * wrong if lane_term and weights.wrong_way else np.zeros(len(clearance))
     if not drivable.kerb:  # a shared space's drawn edge: a cost, never a limit
         cost += weights.soft * np.maximum(weights.margin - clearance, 0.0)
         return MapTerms(np.zeros(len(clearance), dtype=bool), cost, clearance)
     offroad = clearance < limit
+    if block:
+        offroad |= wrong > oncoming
     if limit < 0.0 and weights.recover:  # the root was off the map: pay for every metre still off
         cost += weights.recover * np.maximum(-clearance, 0.0)
     return MapTerms(offroad, cost, clearance)
@@ -74,6 +83,10 @@ class RoadCost:
         self.map, self.spec, self.weights = drivable, spec, weights
         self.root_clearance = float(drivable.footprint_clearance(np.asarray(root, dtype=float)[None], spec)[0])
         self.limit = min(weights.margin, self.root_clearance - 1e-6)
+        self.oncoming = 0.0
+        if weights.oncoming > 0.0 and drivable.directed and drivable.kerb:
+            root_wrong = float(drivable.wrong_way_share(np.asarray(root, dtype=float)[None], spec)[0])
+            self.oncoming = max(float(weights.oncoming), root_wrong + 1e-6)
 
     def terms(self, states: np.ndarray) -> MapTerms:
-        return map_terms(self.map, states, self.spec, self.weights, self.limit)
+        return map_terms(self.map, states, self.spec, self.weights, self.limit, self.oncoming)

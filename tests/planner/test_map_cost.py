@@ -38,6 +38,19 @@ def test_map_terms_flag_the_body_near_the_edge_and_price_the_wrong_way():
     assert not map_terms(L_ROAD, states[:1] * [1, 0, 1, 1] + [0, 0, math.pi, 0], SPEC).cost.any()  # undirected
 
 
+def test_the_oncoming_block_stops_nodes_mostly_in_the_oncoming_lane_but_lets_a_root_there_out():
+    # eastbound: own lane, a third of the body over the centre line, wholly in the westbound lane
+    states = np.array([[0.0, -1.75, 0.0, 1.0], [0.0, -0.2, 0.0, 1.0], [0.0, 1.75, 0.0, 1.0]])
+    assert not map_terms(TWO_WAY, states, SPEC).offroad.any()  # off by default: only the lane cost
+    t = map_terms(TWO_WAY, states, SPEC, MapWeights(oncoming=0.5))
+    assert t.offroad.tolist() == [False, False, True]
+    road = RoadCost(TWO_WAY, SPEC, states[2], MapWeights(oncoming=0.5))  # the root is in the oncoming lane
+    assert road.terms(states).offroad.tolist() == [False, False, False]  # it may stay there or get out
+    assert road.terms(np.array([[0.0, 2.5, 0.0, 1.0]])).offroad.tolist() == [False]  # still inside the map
+    assert not map_terms(L_ROAD, states * [1, 0, 1, 1] + [0, 0, math.pi, 0], SPEC,
+                         MapWeights(oncoming=0.5)).offroad.any()  # undirected lanes: nothing is oncoming
+
+
 def test_a_root_off_the_map_may_not_get_worse_and_is_pulled_back():
     root = np.array([0.0, -3.6, 0.0, 1.0])  # body 0.7 m beyond the edge
     road = RoadCost(TWO_WAY, SPEC, root)
