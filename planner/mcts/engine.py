@@ -141,8 +141,9 @@ class CompiledEngine:
         if run.road is not None:  # --- drivable map (planner/map_cost.py), in numpy for the K new nodes ---
             terms = run.road.terms(nxt)
             map_cost, map_block = _C(terms.cost, dtype=f64), _C(terms.offroad, dtype=np.bool_)
-        if run.gap is not None:  # gap acceptance (planner/gap_cost.py), added to the map's cost
-            map_cost = _C(map_cost[:len(ids)] + run.gap.terms(nxt, tree.depth[ids]), dtype=f64)
+        extra = run.extra_cost(nxt, tree.depth[ids])  # gap acceptance, route: added to the map's cost
+        if extra is not None:
+            map_cost = _C(map_cost[:len(ids)] + extra, dtype=f64)
         m = score_kernel(
             ids, parents, nxt, _C(g.mu, dtype=f64), _C(g.sigma, dtype=f64), _C(g.rho, dtype=f64), revisit, self._goal,
             self._scale, self._ttc_times, self._veh, self._half, self._a_h, self._a_c, self._a_s, self._a_rad,

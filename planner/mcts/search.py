@@ -34,6 +34,7 @@ from planner.cost import SEFS, AgentDiscs, CostWeights, RewardScale, evaluate
 from planner.kinematics import unicycle_step
 from planner.gap_cost import GapCost
 from planner.map_cost import MapWeights, RoadCost
+from planner.route_cost import RouteCost
 from planner.mcts.prior import GoalPrior
 from planner.mcts.reuse import inheritance, replay
 from planner.mcts.select import select_batch
@@ -108,6 +109,10 @@ class SearchConfig:
     crossing vehicle's predicted position up to ``gap_s`` before or after the node's time; 0: off."""
     gap_s: float = 1.5
     gap_reach: float = 3.5
+    route_weight: float = 0.0
+    """With a directed map (and ``use_map``): cost per metre the robot is further than ``route_deadband``
+    from the centre line of its lanes to the goal (:mod:`planner.route_cost`); 0: off."""
+    route_deadband: float = 0.5
 
     def __post_init__(self):
         if self.reuse_charge not in ("calls", "nodes"):
@@ -116,6 +121,8 @@ class SearchConfig:
             raise ValueError(f"reuse_share must be in (0, 1], got {self.reuse_share}")
         if self.gap_weight < 0 or self.gap_s < 0 or self.gap_reach <= 0:
             raise ValueError("gap_weight and gap_s must be >= 0 and gap_reach > 0")
+        if self.route_weight < 0 or self.route_deadband < 0:
+            raise ValueError("route_weight and route_deadband must be >= 0")
         if self.engine not in ENGINES:
             raise ValueError(f"unknown engine {self.engine!r}; valid: {', '.join(ENGINES)}")
         if self.sef not in SEFS:
@@ -166,6 +173,18 @@ class _Run:
     kind: np.ndarray | None = None
     road: RoadCost | None = None  # drivable map terms (planner/map_cost.py); None: no map / map off
     gap: GapCost | None = None  # gap acceptance (planner/gap_cost.py); None: off
+    route: RouteCost | None = None  # keeping to the route's lanes (planner/route_cost.py); None: off
+
+    def extra_cost(self, nxt: np.ndarray, depth: np.ndarray):
+        """The gap and route terms of K new nodes (K,), added to their cost; None when both are off."""
+        if self.gap is None and self.route is None:
+            return None
+        out = np.zeros(len(nxt))
+        if self.gap is not None:
+            out += self.gap.terms(nxt, depth)
+        if self.route is not None:
+            out += self.route.terms(nxt)
+        return out
     predictor_s: float = 0.0
     setup_s: float = 0.0
     inherited: int = 0
@@ -256,6 +275,8 @@ class MCTS:
             braking=(cfg.braking or BrakingCheck(decel=strongest_decel(self.action_set.accels))) if cfg.ics else None,
             road=RoadCost(obs.map, self.spec, robot0, cfg.map_weights) if cfg.use_map and obs.map is not None else None,
             gap=self._gap_cost(obs) if cfg.gap_weight > 0 else None,
+            route=(RouteCost(obs.map, robot0, goal, cfg.route_weight, cfg.route_deadband)
+                   if cfg.route_weight > 0 and cfg.use_map and obs.map is not None else None),
         )
         if self._engine is not None:
             self._engine.start(self._run)
@@ -423,8 +444,9 @@ class MCTS:
         if run.road is not None:  # --- drivable map (planner/map_cost.py): off-road scores like an overlap ---
             terms = run.road.terms(nxt)
             cost, blocked = cost + terms.cost, blocked | terms.offroad
-        if run.gap is not None:  # gap acceptance (planner/gap_cost.py)
-            cost = cost + run.gap.terms(nxt, depth)
+        extra = run.extra_cost(nxt, depth)  # gap acceptance, route (planner/gap_cost.py, route_cost.py)
+        if extra is not None:
+            cost = cost + extra
         if run.braking is not None and cfg.ttc_weight > 0.0:
             ttc = run.braking.time_to_collision(nxt, g.mu, ev.agent_vel, run.discs, self.spec)
             cost = cost + cfg.ttc_weight * (1.0 - ttc / run.braking.ttc_horizon)

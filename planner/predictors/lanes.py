@@ -66,29 +66,43 @@ class LaneGraph:
         self.lane_first = np.asarray(starts + [len(a)], dtype=np.int64)
         self.lane_len = np.asarray(lens, dtype=float)
         self.successor = np.full(self.n_lanes, -1, dtype=np.int64)
+        """The successor a vehicle is predicted to take: the one that turns least (-1: none)."""
+        self.successors: tuple[tuple[int, ...], ...] = ()
+        """Every lane that continues each lane (its start at the lane's end, heading within JOIN_ANGLE)."""
+        nexts = []
         for i in range(self.n_lanes):
             last = self.lane_first[i + 1] - 1
             end, h_end = self.seg_b[last], self.seg_heading[last]
-            best, best_turn = -1, JOIN_ANGLE
+            best, best_turn, joined = -1, np.inf, []
             for j in range(self.n_lanes):
                 if j == i:
                     continue
                 first = self.lane_first[j]
                 if np.hypot(*(self.seg_a[first] - end)) > JOIN_TOL:
                     continue
+                if abs(_wrap(self.seg_heading[first] - h_end)) > JOIN_ANGLE:
+                    continue
+                joined.append(j)
                 # the turn the successor takes over its first metres (straight on beats a turn)
                 k = min(first + 3, self.lane_first[j + 1] - 1)
                 turn = abs(_wrap(self.seg_heading[k] - h_end))
-                if abs(_wrap(self.seg_heading[first] - h_end)) <= JOIN_ANGLE and turn <= best_turn:
+                if turn < best_turn:
                     best, best_turn = j, turn
             self.successor[i] = best
+            nexts.append(tuple(joined))
+        self.successors = tuple(nexts)
+
+    def centre(self, lane: int) -> np.ndarray:
+        """``(M, 2)`` the centre line of ``lane``."""
+        lo, hi = self.lane_first[lane], self.lane_first[lane + 1]
+        return np.vstack([self.seg_a[lo:hi], self.seg_b[hi - 1:hi]])
 
     def match(self, pos: np.ndarray, heading: np.ndarray, max_offset: float = 1.0, max_angle: float = math.radians(30.0),
-              angle_scale: float = math.radians(10.0)):
+              angle_scale: float = math.radians(10.0), lanes=None):
         """The lane each of N agents ``pos (N, 2)``, ``heading (N,)`` drives in: ``(lane (N,), s (N,),
         offset (N,))``, lane -1 where none is within ``max_offset`` beyond its half width and
         ``max_angle`` of the heading. Among candidates the smallest ``(offset)^2 + (angle /
-        angle_scale)^2`` wins (offset in m)."""
+        angle_scale)^2`` wins (offset in m). ``lanes``: only these lane indices are candidates."""
         n = len(pos)
         lane = np.full(n, -1, dtype=np.int64)
         s = np.zeros(n)
@@ -102,6 +116,8 @@ class LaneGraph:
         dist = np.hypot(dvec[..., 0], dvec[..., 1])
         ang = np.abs(_wrap(heading[:, None] - self.seg_heading[None, :]))
         ok = (dist <= self.width[self.seg_lane][None, :] / 2.0 + max_offset) & (ang <= max_angle)
+        if lanes is not None:
+            ok &= np.isin(self.seg_lane, np.asarray(lanes, dtype=np.int64))[None, :]
         score = np.where(ok, dist**2 + (ang / angle_scale) ** 2, np.inf)
         best = np.argmin(score, axis=1)
         rows = np.arange(n)

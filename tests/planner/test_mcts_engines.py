@@ -123,6 +123,7 @@ CASES = {
     "k40-map-root-off-strip": (dict(k=40), off_strip, RECT, 12),
     "k40-gap-traffic-rect": (dict(k=40, gap_weight=10.0, gap_s=1.0), traffic, RECT, 14),
     "k12-gap-map-traffic-disc": (dict(k=12, gap_weight=4.0), on_road(traffic, EDGE_DISC), DISC, 25),
+    "k40-route-map-peds-rect": (dict(k=40, route_weight=2.0, route_deadband=0.2), on_road(crowd, EDGE), RECT, 14),
 }
 
 
