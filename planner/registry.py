@@ -97,8 +97,10 @@ def make_planner(name: str, *, budget_ms: float | None = None, iterations: int |
         safety = SAFETY_DEFAULT[name] if preset_safety is None else preset_safety
     if safety and name in SARL_PLANNERS:
         raise ValueError(f"{name} cannot wear the safety filter (it plans over SARL's own velocity actions)")
-    if kw.get("lanes") and name != "mcts-cv":
-        raise ValueError(f"option lanes (the lane-following predictor) applies to mcts-cv only, not {name}")
+    if (kw.get("lanes") or kw.get("rollout_s") is not None) and name != "mcts-cv":
+        raise ValueError(f"options lanes and rollout_s (the lane-following predictor) apply to mcts-cv only, not {name}")
+    if kw.get("rollout_s") is not None and not kw.get("lanes"):
+        raise ValueError("option rollout_s needs lanes=True (the lane-following predictor's roll-outs)")
     planner = _build(name, budget_ms, iterations, seed, kw)
     if safety:
         from planner.safety_filter import SafetyFilter
@@ -119,11 +121,12 @@ def _build(name, budget_ms, iterations, seed, kw) -> Planner:
 
     predictor = kw.pop("predictor", None)
     lanes = bool(kw.pop("lanes", False))
+    rollout_s = kw.pop("rollout_s", None)
     if name == "mcts-cv":
         if predictor is None and lanes:  # vehicles follow the map's lanes (planner/predictors/lanes.py)
             from planner.predictors.lanes import LanePredictor
 
-            predictor = LanePredictor()
+            predictor = LanePredictor(rollout_s=None if rollout_s is None else float(rollout_s))
         elif predictor is None:
             from planner.predictors.constant_velocity import ConstantVelocityPredictor
 

@@ -86,10 +86,24 @@ class SafetyFilter:
         pos = np.nan_to_num(np.asarray(obs.agent_pos, dtype=float)).reshape(n, 2)
         vel = np.nan_to_num(np.asarray(obs.agent_vel, dtype=float)).reshape(n, 2)
         pos1 = pos + vel * spec.dt  # where the agents are when the action's step ends
+        lane = self._lane_rollout(n)
+        if lane is not None:  # the planner's predictor follows the lanes: its step and roll-out velocity
+            pos1, vel = lane
         a = len(table)
         discs = AgentDiscs.from_agents(obs.agent_kind, obs.agent_size, obs.agent_heading)
         return self.check.fault_gap(nxt, np.broadcast_to(pos1, (a, n, 2)), np.broadcast_to(vel, (a, n, 2)), discs, spec,
                                      obs.agent_kind)
+
+    def _lane_rollout(self, n: int):
+        """(positions after one step (N, 2), roll-out velocity (N, 2)) from the wrapped planner's predictor
+        when it predicts along lanes with chord roll-outs (:class:`planner.predictors.lanes.LanePredictor`
+        with ``rollout_s``) for this decision's N agents; else None (constant velocity)."""
+        pred = getattr(self.inner, "predictor", None)
+        paths = getattr(pred, "decision_paths", None)
+        if paths is None or getattr(pred, "rollout_s", None) is None or paths.ndim != 3 or paths.shape[1] != n:
+            return None
+        step = np.array([min(1, paths.shape[0] - 1)])
+        return paths[step[0]], pred.rollout_velocity(step)[0]
 
     def plan(self, obs: Observation) -> Action:
         if self.context is None:

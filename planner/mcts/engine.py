@@ -50,6 +50,7 @@ class CompiledEngine:
             self._states = np.zeros((2, k, 4))
             self._leaves, self._back = np.zeros(2 * k, np.int64), np.zeros(2 * k)
             self._no_map_cost, self._no_map_block = np.zeros(k), np.zeros(k, dtype=np.bool_)
+            self._no_roll = np.zeros((0, 0, 2))
 
     def start(self, run) -> None:
         """Constants of this decision (after :meth:`MCTS.start` built ``run``)."""
@@ -144,11 +145,13 @@ class CompiledEngine:
         extra = run.extra_cost(nxt, tree.depth[ids])  # gap acceptance, route: added to the map's cost
         if extra is not None:
             map_cost = _C(map_cost[:len(ids)] + extra, dtype=f64)
+        roll = run.rollout(tree.depth[ids]) if run.rollout is not None else None
+        roll = self._no_roll if roll is None else _C(roll, dtype=f64)
         m = score_kernel(
             ids, parents, nxt, _C(g.mu, dtype=f64), _C(g.sigma, dtype=f64), _C(g.rho, dtype=f64), revisit, self._goal,
             self._scale, self._ttc_times, self._veh, self._half, self._a_h, self._a_c, self._a_s, self._a_rad,
             self._lo, self._hi, self._params, tree.robot, tree.agent_mu, tree.agent_sigma, tree.agent_rho,
             tree.agent_vel, tree.reward, tree.terminal, tree.untried, tree.depth, self._pre, self._vel, self._leaves,
-            self._back, map_cost, map_block)
+            self._back, map_cost, map_block, roll)
         backup_kernel(self._leaves[:m], self._back[:m], tree.ancestors, tree.visits, tree.value_sum, tree.untried,
                       tree.n_children, tree.avail, *self._widen)

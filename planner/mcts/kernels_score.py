@@ -262,14 +262,16 @@ def _social(x, y, rc, rs, mu, sigma, rho, i, vel, prev_vel, par, depth, veh, hal
 @jit
 def score_kernel(ids, parents, nxt, mu, sigma, rho, revisit, goal, scale, ttc_times, veh, half, a_h, a_c, a_s, a_rad,
                  speed_lo, speed_hi, p, robot, agent_mu, agent_sigma, agent_rho, agent_vel, reward, terminal, untried,
-                 depth, pre, vel, leaves, back, map_cost, map_block):
+                 depth, pre, vel, leaves, back, map_cost, map_block, roll):
     """Score the new nodes ``ids`` (children of ``parents``, robot states ``nxt``, predicted Gaussians
     ``mu``/``sigma``/``rho``) and write them into the tree; list the leaves to back up (the new nodes,
     then the ``revisit`` leaves) in ``leaves`` and their rewards in ``back``; returns how many. Scratch
     space: ``pre`` (N, BOX_PAIR), ``vel`` (N, 2); ``leaves`` / ``back`` hold at least K + len(revisit).
     ``map_cost`` (>= K,) / ``map_block`` (>= K,) the drivable map's terms of the new nodes
     (:mod:`planner.map_cost`, computed by the caller; zeros / False without a map): the cost adds to the
-    node's, a blocked (off-road) node scores like an overlap."""
+    node's, a blocked (off-road) node scores like an overlap. ``roll`` (K, N, 2): the agents' velocity in
+    the roll-outs (braking test, time to collision) of each new node, from the predictor
+    (``rollout_velocity``); empty (0, 0, 2): the implied velocity of the step, as everywhere else."""
     k = len(ids)
     n_agents = len(veh)
     n_act = len(speed_lo)
@@ -279,6 +281,8 @@ def score_kernel(ids, parents, nxt, mu, sigma, rho, revisit, goal, scale, ttc_ti
     ics = p[P_ICS] > 0.0
     n_rev = len(revisit)
     n_scale = len(scale)
+    use_roll = roll.shape[0] > 0
+    rvel = np.empty((n_agents, 2))
     for i in range(k):
         node = ids[i]
         par = parents[i]
@@ -299,17 +303,20 @@ def score_kernel(ids, parents, nxt, mu, sigma, rho, revisit, goal, scale, ttc_ti
         cost = cost + social + p[P_OVERLAP] * n_overlap + map_cost[i]  # map: planner/map_cost.py
         overlap = n_overlap > 0 or map_block[i]
         unsafe = False
+        for n in range(n_agents):
+            for c in range(2):
+                rvel[n, c] = roll[i, n, c] if use_roll else vel[n, c]
         if overlap:
             rew = 0.0
         else:
             if ics and p[P_TTC_W] > 0.0:
-                ttc = time_to_collision_one(x, y, rc, rs, v, mu, i, vel, veh, half, a_c, a_s, a_rad, disc, hl, hw,
+                ttc = time_to_collision_one(x, y, rc, rs, v, mu, i, rvel, veh, half, a_c, a_s, a_rad, disc, hl, hw,
                                             r_robot, pre, ttc_times, p[P_HORIZON], p[P_MARGIN0], p[P_MARGIN_RATE])
                 cost = cost + p[P_TTC_W] * (1.0 - ttc / p[P_HORIZON])
             z = (p[P_ROOT_COST] - cost) / scale[min(d, n_scale - 1)]
             rew = 0.5 + 0.5 * min(z, 1.0) if z >= 0.0 else 0.5 * math.exp(min(z, 0.0))
             if ics:
-                fault = fault_gap_one(x, y, rc, rs, v, mu, i, vel, veh, half, a_c, a_s, a_rad, disc, hl, hw, r_robot,
+                fault = fault_gap_one(x, y, rc, rs, v, mu, i, rvel, veh, half, a_c, a_s, a_rad, disc, hl, hw, r_robot,
                                       pre, dt, p[P_DECEL], int(p[P_BRAKE_STEPS]), p[P_MARGIN0], p[P_MARGIN_RATE],
                                       p[P_V_FAULT], p[P_CROSSING_COS])
                 if fault < 0.0:

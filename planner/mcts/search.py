@@ -174,6 +174,7 @@ class _Run:
     road: RoadCost | None = None  # drivable map terms (planner/map_cost.py); None: no map / map off
     gap: GapCost | None = None  # gap acceptance (planner/gap_cost.py); None: off
     route: RouteCost | None = None  # keeping to the route's lanes (planner/route_cost.py); None: off
+    rollout: object = None  # the predictor's ``rollout_velocity`` (depth -> (K, N, 2) or None); None: none
 
     def extra_cost(self, nxt: np.ndarray, depth: np.ndarray):
         """The gap and route terms of K new nodes (K,), added to their cost; None when both are off."""
@@ -277,6 +278,7 @@ class MCTS:
             gap=self._gap_cost(obs) if cfg.gap_weight > 0 else None,
             route=(RouteCost(obs.map, robot0, goal, cfg.route_weight, cfg.route_deadband)
                    if cfg.route_weight > 0 and cfg.use_map and obs.map is not None else None),
+            rollout=getattr(self.predictor, "rollout_velocity", None),
         )
         if self._engine is not None:
             self._engine.start(self._run)
@@ -447,15 +449,17 @@ class MCTS:
         extra = run.extra_cost(nxt, depth)  # gap acceptance, route (planner/gap_cost.py, route_cost.py)
         if extra is not None:
             cost = cost + extra
+        roll = run.rollout(depth) if run.rollout is not None else None  # roll-outs' agent velocity
+        roll = ev.agent_vel if roll is None else roll
         if run.braking is not None and cfg.ttc_weight > 0.0:
-            ttc = run.braking.time_to_collision(nxt, g.mu, ev.agent_vel, run.discs, self.spec)
+            ttc = run.braking.time_to_collision(nxt, g.mu, roll, run.discs, self.spec)
             cost = cost + cfg.ttc_weight * (1.0 - ttc / run.braking.ttc_horizon)
         reward = run.scale.reward(cost, depth)
         reward[blocked] = 0.0
         at_goal = np.hypot(nxt[:, 0] - goal[0], nxt[:, 1] - goal[1]) <= run.goal_tolerance
         terminal = blocked | at_goal
         if run.braking is not None:
-            fault = run.braking.fault_gap(nxt, g.mu, ev.agent_vel, run.discs, self.spec, run.kind)
+            fault = run.braking.fault_gap(nxt, g.mu, roll, run.discs, self.spec, run.kind)
             unsafe = fault < 0.0
             # graded, not 0: when every state is unsafe (weak brakes, an agent close) the search must
             # still tell the less unsafe ones, where steering may yet find a way out, from the rest

@@ -177,7 +177,7 @@ class LanePredictor:
     name = "lanes"
 
     def __init__(self, dt: float | None = None, sigma0: float = 0.1, sigma_growth: float = 0.05, horizon: int = 40,
-                 offset_tau: float = 1.0, min_speed: float = 0.5):
+                 offset_tau: float = 1.0, min_speed: float = 0.5, rollout_s: float | None = None):
         if sigma0 <= 0 or sigma_growth < 0:
             raise ValueError("sigma0 must be > 0 and sigma_growth >= 0")
         if horizon < 1:
@@ -188,6 +188,10 @@ class LanePredictor:
         self.horizon = int(horizon)
         self.offset_tau = float(offset_tau)
         self.min_speed = float(min_speed)
+        self.rollout_s = None if rollout_s is None else float(rollout_s)
+        """With a value: the search's roll-outs beyond a node (braking test, time to collision) move each
+        agent at its mean velocity over the next ``rollout_s`` seconds of its path (the chord), not at the
+        velocity of its last step (the tangent: a car in a turn would drive on out of it)."""
         self._path = np.zeros((1, 0, 2))  # (horizon + 1, N, 2) this decision's predicted positions
         self._dt = 0.2
         self.last_matched = np.zeros(0, dtype=np.int64)
@@ -234,6 +238,18 @@ class LanePredictor:
         n = self._path.shape[1]
         vel = (self._path[1] - self._path[0]) / self._dt
         return CVState(self._path[0].reshape(1, n, 2).copy(), vel.reshape(1, n, 2), np.zeros(1, dtype=np.int64))
+
+    def rollout_velocity(self, depth: np.ndarray) -> np.ndarray | None:
+        """``(K, N, 2)`` the roll-out velocity of nodes at ``depth`` (K,) (see ``rollout_s``); None when off."""
+        if self.rollout_s is None:
+            return None
+        last = self._path.shape[0] - 1
+        d = np.minimum(np.asarray(depth, dtype=np.int64), last)
+        ahead = np.minimum(d + max(1, int(round(self.rollout_s / self._dt))), last)
+        span = np.maximum(ahead - d, 1).astype(float)[:, None, None] * self._dt
+        chord = (self._path[ahead] - self._path[d]) / span
+        tail = (self._path[last] - self._path[max(last - 1, 0)]) / self._dt
+        return np.where((ahead > d)[:, None, None], chord, tail[None])
 
     def make_pool(self, capacity: int, root_state: CVState) -> CVPool:
         return CVPool(capacity, root_state)

@@ -114,3 +114,40 @@ def test_registry_option():
     assert isinstance(make_planner("mcts-cv", iterations=2).predictor, ConstantVelocityPredictor)
     with pytest.raises(ValueError, match="lanes"):
         make_planner("potential-field", lanes=True)
+
+
+def test_rollout_velocity_is_the_chord_of_the_path_ahead():
+    a = np.pi / 4
+    obs = vehicle_obs([(R * np.sin(a), R - R * np.cos(a), 8 * np.cos(a), 8 * np.sin(a))], [a])
+    assert LanePredictor().rollout_velocity(np.array([0])) is None  # off by default
+    p = LanePredictor(horizon=20, rollout_s=2.0)
+    p.root(obs)
+    path = p.decision_paths
+    v = p.rollout_velocity(np.array([0, 3, 20]))
+    np.testing.assert_allclose(v[0, 0], (path[10, 0] - path[0, 0]) / 2.0)
+    np.testing.assert_allclose(v[1, 0], (path[13, 0] - path[3, 0]) / 2.0)
+    np.testing.assert_allclose(v[2, 0], (path[20, 0] - path[19, 0]) / 0.2)  # at the horizon: the last step's
+    assert np.degrees(np.arctan2(v[0, 0, 1], v[0, 0, 0])) > 70.0  # the chord points up the exit, not at 45 deg
+
+
+def test_both_engines_grow_the_same_tree_with_lane_roll_outs():
+    from test_mcts_engines import assert_same_tree
+
+    from planner.mcts.search import MCTS, SearchConfig
+    from planner.types import ActionSet, RobotSpec
+
+    a = np.pi / 3
+    obs = vehicle_obs([(R * np.sin(a), R - R * np.cos(a), 8 * np.cos(a), 8 * np.sin(a)), (-25.0, 0.0, 8.0, 0.0)],
+                      [a, 0.0])
+    spec = RobotSpec(length=5.0, width=2.0, v_max=10.0, dt=0.2)
+    obs = replace(obs, robot=np.array([10.0, 30.0, -np.pi / 2, 8.0]), goal=np.array([-20.0, 0.0]), robot_spec=spec)
+    aset = ActionSet((-1.0, -0.4, 0.0, 0.4, 1.0), tuple(np.deg2rad(d) for d in (-12.0, -4.0, 0.0, 4.0, 12.0)))
+    trees = []
+    for engine in ("numpy", "numba"):
+        m = MCTS(LanePredictor(rollout_s=2.0), SearchConfig(iterations=12, engine=engine, gap_weight=5.0), aset, spec)
+        m.start(obs, np.random.default_rng(3))
+        for _ in range(12):
+            m.iterate()
+        trees.append(m)
+    assert_same_tree(*trees)
+    assert trees[0]._run.tree.size > 200
