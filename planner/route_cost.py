@@ -12,6 +12,11 @@ to the lane that passes nearest the goal, and prices every node
 (m beyond the dead band), so the turn is taken along the junction's turning lane. Where the robot
 matches no lane of a route (it is off the lanes, or across them) the term is 0 for that decision.
 Off (weight 0) unless ``SearchConfig.route_weight`` says otherwise.
+
+**Keeping the junction clear** (``stop_weight``): a node whose robot is on a junction lane of its route
+(a lane with both predecessors and successors: the junction's internal lanes) slower than ``v_min``
+costs ``stop_weight * (1 - speed / v_min)``: wait before the junction, not in it, where the cars that
+yield to the robot come to a stand around it (gridlock).
 """
 
 from __future__ import annotations
@@ -86,22 +91,39 @@ def route_lanes(graph, robot: np.ndarray, goal: np.ndarray) -> list[int] | None:
 class RouteCost:
     """The route term of one decision (see the module doc)."""
 
-    def __init__(self, drivable, robot: np.ndarray, goal: np.ndarray, weight: float, deadband: float = 0.5):
+    def __init__(self, drivable, robot: np.ndarray, goal: np.ndarray, weight: float, deadband: float = 0.5,
+                 stop_weight: float = 0.0, v_min: float = 3.0):
         self.weight, self.deadband = float(weight), float(deadband)
+        self.stop_weight, self.v_min = float(stop_weight), float(v_min)
         self.lanes = None
         self._segs = None
-        if drivable is None or not getattr(drivable, "directed", False) or self.weight == 0.0:
+        self._box = None
+        if drivable is None or not getattr(drivable, "directed", False) or (self.weight == 0.0 and self.stop_weight == 0.0):
             return
         graph = lane_graph(drivable)
         self.lanes = route_lanes(graph, np.asarray(robot, float), np.asarray(goal, float))
         if self.lanes:
             idx = np.concatenate([np.arange(graph.lane_first[i], graph.lane_first[i + 1]) for i in self.lanes])
             self._segs = (graph.seg_a[idx], graph.seg_dir[idx], graph.seg_len[idx])
+            has_pred = np.zeros(graph.n_lanes, dtype=bool)
+            for nxt in graph.successors:
+                has_pred[list(nxt)] = True
+            inner = [i for i in self.lanes if has_pred[i] and graph.successors[i]]
+            if inner and self.stop_weight > 0.0:
+                idx = np.concatenate([np.arange(graph.lane_first[i], graph.lane_first[i + 1]) for i in inner])
+                self._box = (graph.seg_a[idx], graph.seg_dir[idx], graph.seg_len[idx],
+                             float(graph.width[inner].max()) / 2.0)
 
     def terms(self, states: np.ndarray) -> np.ndarray:
         """(K,) cost of K robot states ``(K, 4)``."""
         k = len(states)
         if self._segs is None or k == 0:
             return np.zeros(k)
-        dist = _point_polyline(np.asarray(states, float)[:, :2], *self._segs)
-        return self.weight * np.maximum(dist - self.deadband, 0.0)
+        states = np.asarray(states, float)
+        out = np.zeros(k)
+        if self.weight:
+            out += self.weight * np.maximum(_point_polyline(states[:, :2], *self._segs) - self.deadband, 0.0)
+        if self._box is not None:
+            inside = _point_polyline(states[:, :2], *self._box[:3]) <= self._box[3]
+            out += np.where(inside, self.stop_weight * np.maximum(1.0 - states[:, 3] / self.v_min, 0.0), 0.0)
+        return out

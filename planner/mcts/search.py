@@ -113,6 +113,10 @@ class SearchConfig:
     """With a directed map (and ``use_map``): cost per metre the robot is further than ``route_deadband``
     from the centre line of its lanes to the goal (:mod:`planner.route_cost`); 0: off."""
     route_deadband: float = 0.5
+    junction_stop_weight: float = 0.0
+    """With a directed map: cost of a node standing or creeping (below ``junction_v_min``) on the junction
+    lane of its route (:mod:`planner.route_cost`, "keeping the junction clear"); 0: off."""
+    junction_v_min: float = 3.0
 
     def __post_init__(self):
         if self.reuse_charge not in ("calls", "nodes"):
@@ -121,8 +125,10 @@ class SearchConfig:
             raise ValueError(f"reuse_share must be in (0, 1], got {self.reuse_share}")
         if self.gap_weight < 0 or self.gap_s < 0 or self.gap_reach <= 0:
             raise ValueError("gap_weight and gap_s must be >= 0 and gap_reach > 0")
-        if self.route_weight < 0 or self.route_deadband < 0:
-            raise ValueError("route_weight and route_deadband must be >= 0")
+        if self.route_weight < 0 or self.route_deadband < 0 or self.junction_stop_weight < 0:
+            raise ValueError("route_weight, route_deadband and junction_stop_weight must be >= 0")
+        if not self.junction_v_min > 0:
+            raise ValueError(f"junction_v_min must be > 0, got {self.junction_v_min}")
         if self.engine not in ENGINES:
             raise ValueError(f"unknown engine {self.engine!r}; valid: {', '.join(ENGINES)}")
         if self.sef not in SEFS:
@@ -276,8 +282,10 @@ class MCTS:
             braking=(cfg.braking or BrakingCheck(decel=strongest_decel(self.action_set.accels))) if cfg.ics else None,
             road=RoadCost(obs.map, self.spec, robot0, cfg.map_weights) if cfg.use_map and obs.map is not None else None,
             gap=self._gap_cost(obs) if cfg.gap_weight > 0 else None,
-            route=(RouteCost(obs.map, robot0, goal, cfg.route_weight, cfg.route_deadband)
-                   if cfg.route_weight > 0 and cfg.use_map and obs.map is not None else None),
+            route=(RouteCost(obs.map, robot0, goal, cfg.route_weight, cfg.route_deadband, cfg.junction_stop_weight,
+                             cfg.junction_v_min)
+                   if (cfg.route_weight > 0 or cfg.junction_stop_weight > 0) and cfg.use_map and obs.map is not None
+                   else None),
             rollout=getattr(self.predictor, "rollout_velocity", None),
         )
         if self._engine is not None:

@@ -40,3 +40,13 @@ def test_the_cost_grows_with_the_distance_from_the_route_beyond_the_dead_band():
 def test_config_checks():
     with pytest.raises(ValueError):
         SearchConfig(iterations=1, route_weight=-1.0)
+
+
+def test_standing_on_the_route_s_junction_lane_costs_and_standing_before_it_does_not():
+    cost = RouteCost(MAP, np.array([-20.0, 0.0, 0.0, 5.0]), np.array([10.0, 30.0]), weight=0.0, stop_weight=4.0,
+                     v_min=3.0)
+    on_turn = [10.0 * np.sin(0.3), 10.0 - 10.0 * np.cos(0.3), 0.3]
+    states = np.array([[-3.0, 0.0, 0.0, 0.0],  # waiting before the junction
+                       [*on_turn, 0.0], [*on_turn, 1.5], [*on_turn, 4.0],  # standing, creeping, driving
+                       [10.0, 25.0, np.pi / 2, 0.0]])  # standing on the exit lane
+    np.testing.assert_allclose(cost.terms(states), [0.0, 4.0, 2.0, 0.0, 0.0])
