@@ -1,7 +1,8 @@
 """Planner names (as used by the CLI) and their construction.
 
 ``mcts-rnn`` / ``mcts-rnn-sef2``: MCTS with the learnt response RNN (SEF1 / SEF2);
-``mcts-cv``: the same MCTS with the constant-velocity predictor; ``potential-field``: the reactive
+``mcts-cv``: the same MCTS with the constant-velocity predictor (option ``lanes=True``: the lane-following
+predictor, :mod:`planner.predictors.lanes`, ``rollout_s=S`` its roll-outs); ``potential-field``: the reactive
 baseline. The RNN is loaded lazily (``planner.predictors.defaults.load_default(lookahead=1)``).
 
 SARL (:mod:`planner.sarl`), holonomic unless said otherwise:

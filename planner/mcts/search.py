@@ -15,7 +15,8 @@ One iteration:
    :mod:`planner.braking`): the braking distance reaches beyond the tree's few steps; with a drivable map
    in the observation (and ``use_map``) also its terms (:mod:`planner.map_cost`, computed in numpy for
    the K new nodes and handed to either engine's scoring): off-road nodes score 0 and end their branch,
-   as overlaps do, and the lane term adds to the node's cost;
+   as overlaps do, and the lane term adds to the node's cost; the optional gap-acceptance and route terms
+   (:mod:`planner.gap_cost`, :mod:`planner.route_cost`, off by default) add to it the same way;
 4. **back up** the rewards along the paths (one scatter-add).
 
 Selection (the K descents, vectorised level by level) lives in :mod:`planner.mcts.select`.
@@ -34,11 +35,11 @@ from planner.cost import SEFS, AgentDiscs, CostWeights, RewardScale, evaluate
 from planner.kinematics import unicycle_step
 from planner.gap_cost import GapCost
 from planner.map_cost import MapWeights, RoadCost
-from planner.route_cost import RouteCost
 from planner.mcts.prior import GoalPrior
 from planner.mcts.reuse import inheritance, replay
 from planner.mcts.select import select_batch
 from planner.mcts.tree import Tree
+from planner.route_cost import RouteCost
 from planner.types import ActionSet, Gaussians, Observation, Predictor, RobotSpec
 
 DEFAULT_C = math.sqrt(2.0) / 2.0
@@ -181,6 +182,9 @@ class _Run:
     gap: GapCost | None = None  # gap acceptance (planner/gap_cost.py); None: off
     route: RouteCost | None = None  # keeping to the route's lanes (planner/route_cost.py); None: off
     rollout: object = None  # the predictor's ``rollout_velocity`` (depth -> (K, N, 2) or None); None: none
+    predictor_s: float = 0.0
+    setup_s: float = 0.0
+    inherited: int = 0
 
     def extra_cost(self, nxt: np.ndarray, depth: np.ndarray):
         """The gap and route terms of K new nodes (K,), added to their cost; None when both are off."""
@@ -192,9 +196,6 @@ class _Run:
         if self.route is not None:
             out += self.route.terms(nxt)
         return out
-    predictor_s: float = 0.0
-    setup_s: float = 0.0
-    inherited: int = 0
 
 
 class MCTS:
