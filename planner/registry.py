@@ -1,7 +1,8 @@
 """Planner names (as used by the CLI) and their construction.
 
 ``mcts-rnn`` / ``mcts-rnn-sef2``: MCTS with the learnt response RNN (SEF1 / SEF2);
-``mcts-cv``: the same MCTS with the constant-velocity predictor; ``potential-field``: the reactive
+``mcts-cv``: the same MCTS with the constant-velocity predictor (option ``lanes=True``: the lane-following
+predictor, :mod:`planner.predictors.lanes`, ``rollout_s=S`` its roll-outs); ``potential-field``: the reactive
 baseline. The RNN is loaded lazily (``planner.predictors.defaults.load_default(lookahead=1)``).
 
 SARL (:mod:`planner.sarl`), holonomic unless said otherwise:
@@ -97,6 +98,10 @@ def make_planner(name: str, *, budget_ms: float | None = None, iterations: int |
         safety = SAFETY_DEFAULT[name] if preset_safety is None else preset_safety
     if safety and name in SARL_PLANNERS:
         raise ValueError(f"{name} cannot wear the safety filter (it plans over SARL's own velocity actions)")
+    if (kw.get("lanes") or kw.get("rollout_s") is not None) and name != "mcts-cv":
+        raise ValueError(f"options lanes and rollout_s (the lane-following predictor) apply to mcts-cv only, not {name}")
+    if kw.get("rollout_s") is not None and not kw.get("lanes"):
+        raise ValueError("option rollout_s needs lanes=True (the lane-following predictor's roll-outs)")
     planner = _build(name, budget_ms, iterations, seed, kw)
     if safety:
         from planner.safety_filter import SafetyFilter
@@ -116,8 +121,14 @@ def _build(name, budget_ms, iterations, seed, kw) -> Planner:
     from planner.mcts_planner import MCTSPlanner
 
     predictor = kw.pop("predictor", None)
+    lanes = bool(kw.pop("lanes", False))
+    rollout_s = kw.pop("rollout_s", None)
     if name == "mcts-cv":
-        if predictor is None:
+        if predictor is None and lanes:  # vehicles follow the map's lanes (planner/predictors/lanes.py)
+            from planner.predictors.lanes import LanePredictor
+
+            predictor = LanePredictor(rollout_s=None if rollout_s is None else float(rollout_s))
+        elif predictor is None:
             from planner.predictors.constant_velocity import ConstantVelocityPredictor
 
             predictor = ConstantVelocityPredictor()

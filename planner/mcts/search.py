@@ -15,7 +15,8 @@ One iteration:
    :mod:`planner.braking`): the braking distance reaches beyond the tree's few steps; with a drivable map
    in the observation (and ``use_map``) also its terms (:mod:`planner.map_cost`, computed in numpy for
    the K new nodes and handed to either engine's scoring): off-road nodes score 0 and end their branch,
-   as overlaps do, and the lane term adds to the node's cost;
+   as overlaps do, and the lane term adds to the node's cost; the optional gap-acceptance and route terms
+   (:mod:`planner.gap_cost`, :mod:`planner.route_cost`, off by default) add to it the same way;
 4. **back up** the rewards along the paths (one scatter-add).
 
 Selection (the K descents, vectorised level by level) lives in :mod:`planner.mcts.select`.
@@ -32,11 +33,13 @@ import numpy as np
 from planner.braking import BrakingCheck, strongest_decel
 from planner.cost import SEFS, AgentDiscs, CostWeights, RewardScale, evaluate
 from planner.kinematics import unicycle_step
+from planner.gap_cost import GapCost
 from planner.map_cost import MapWeights, RoadCost
 from planner.mcts.prior import GoalPrior
 from planner.mcts.reuse import inheritance, replay
 from planner.mcts.select import select_batch
 from planner.mcts.tree import Tree
+from planner.route_cost import RouteCost
 from planner.types import ActionSet, Gaussians, Observation, Predictor, RobotSpec
 
 DEFAULT_C = math.sqrt(2.0) / 2.0
@@ -102,12 +105,31 @@ class SearchConfig:
     use_map: bool = True
     """Use the observation's drivable map (planner/map_cost.py) when it has one; False: the paper's cost."""
     map_weights: MapWeights = field(default_factory=MapWeights)
+    gap_weight: float = 0.0
+    """Gap acceptance (:mod:`planner.gap_cost`): cost of a node whose robot is within ``gap_reach`` of a
+    crossing vehicle's predicted position up to ``gap_s`` before or after the node's time; 0: off."""
+    gap_s: float = 1.5
+    gap_reach: float = 3.5
+    route_weight: float = 0.0
+    """With a directed map (and ``use_map``): cost per metre the robot is further than ``route_deadband``
+    from the centre line of its lanes to the goal (:mod:`planner.route_cost`); 0: off."""
+    route_deadband: float = 0.5
+    junction_stop_weight: float = 0.0
+    """With a directed map: cost of a node standing or creeping (below ``junction_v_min``) on the junction
+    lane of its route (:mod:`planner.route_cost`, "keeping the junction clear"); 0: off."""
+    junction_v_min: float = 3.0
 
     def __post_init__(self):
         if self.reuse_charge not in ("calls", "nodes"):
             raise ValueError(f"reuse_charge must be 'calls' or 'nodes', got {self.reuse_charge!r}")
         if not 0.0 < self.reuse_share <= 1.0:
             raise ValueError(f"reuse_share must be in (0, 1], got {self.reuse_share}")
+        if self.gap_weight < 0 or self.gap_s < 0 or self.gap_reach <= 0:
+            raise ValueError("gap_weight and gap_s must be >= 0 and gap_reach > 0")
+        if self.route_weight < 0 or self.route_deadband < 0 or self.junction_stop_weight < 0:
+            raise ValueError("route_weight, route_deadband and junction_stop_weight must be >= 0")
+        if not self.junction_v_min > 0:
+            raise ValueError(f"junction_v_min must be > 0, got {self.junction_v_min}")
         if self.engine not in ENGINES:
             raise ValueError(f"unknown engine {self.engine!r}; valid: {', '.join(ENGINES)}")
         if self.sef not in SEFS:
@@ -157,9 +179,23 @@ class _Run:
     braking: BrakingCheck | None = None
     kind: np.ndarray | None = None
     road: RoadCost | None = None  # drivable map terms (planner/map_cost.py); None: no map / map off
+    gap: GapCost | None = None  # gap acceptance (planner/gap_cost.py); None: off
+    route: RouteCost | None = None  # keeping to the route's lanes (planner/route_cost.py); None: off
+    rollout: object = None  # the predictor's ``rollout_velocity`` (depth -> (K, N, 2) or None); None: none
     predictor_s: float = 0.0
     setup_s: float = 0.0
     inherited: int = 0
+
+    def extra_cost(self, nxt: np.ndarray, depth: np.ndarray):
+        """The gap and route terms of K new nodes (K,), added to their cost; None when both are off."""
+        if self.gap is None and self.route is None:
+            return None
+        out = np.zeros(len(nxt))
+        if self.gap is not None:
+            out += self.gap.terms(nxt, depth)
+        if self.route is not None:
+            out += self.route.terms(nxt)
+        return out
 
 
 class MCTS:
@@ -246,11 +282,30 @@ class MCTS:
             kind=np.asarray(obs.agent_kind),
             braking=(cfg.braking or BrakingCheck(decel=strongest_decel(self.action_set.accels))) if cfg.ics else None,
             road=RoadCost(obs.map, self.spec, robot0, cfg.map_weights) if cfg.use_map and obs.map is not None else None,
+            gap=self._gap_cost(obs) if cfg.gap_weight > 0 else None,
+            route=(RouteCost(obs.map, robot0, goal, cfg.route_weight, cfg.route_deadband, cfg.junction_stop_weight,
+                             cfg.junction_v_min)
+                   if (cfg.route_weight > 0 or cfg.junction_stop_weight > 0) and cfg.use_map and obs.map is not None
+                   else None),
+            rollout=getattr(self.predictor, "rollout_velocity", None),
         )
         if self._engine is not None:
             self._engine.start(self._run)
         self._run.setup_s = time.perf_counter() - t_setup
         return tree
+
+    def _gap_cost(self, obs: Observation) -> GapCost:
+        """The gap term over the predictor's paths of this decision (``decision_paths``, after ``root``),
+        else the agents at constant velocity."""
+        cfg, dt = self.config, self.spec.dt
+        n = obs.n_agents
+        paths = getattr(self.predictor, "decision_paths", None)
+        if paths is None or paths.shape[1] != n:
+            pos = np.nan_to_num(np.asarray(obs.agent_pos, dtype=float)).reshape(n, 2)
+            vel = np.nan_to_num(np.asarray(obs.agent_vel, dtype=float)).reshape(n, 2)
+            t = np.arange(cfg.max_depth + int(round(cfg.gap_s / dt)) + 1) * dt
+            paths = pos[None] + vel[None] * t[:, None, None]
+        return GapCost.from_paths(paths, obs.agent_kind, dt, cfg.gap_weight, cfg.gap_s, cfg.gap_reach)
 
     def select(self, k: int | None = None):
         """The next batch's selection (does not change the tree)."""
@@ -400,15 +455,20 @@ class MCTS:
         if run.road is not None:  # --- drivable map (planner/map_cost.py): off-road scores like an overlap ---
             terms = run.road.terms(nxt)
             cost, blocked = cost + terms.cost, blocked | terms.offroad
+        extra = run.extra_cost(nxt, depth)  # gap acceptance, route (planner/gap_cost.py, route_cost.py)
+        if extra is not None:
+            cost = cost + extra
+        roll = run.rollout(depth) if run.rollout is not None else None  # roll-outs' agent velocity
+        roll = ev.agent_vel if roll is None else roll
         if run.braking is not None and cfg.ttc_weight > 0.0:
-            ttc = run.braking.time_to_collision(nxt, g.mu, ev.agent_vel, run.discs, self.spec)
+            ttc = run.braking.time_to_collision(nxt, g.mu, roll, run.discs, self.spec)
             cost = cost + cfg.ttc_weight * (1.0 - ttc / run.braking.ttc_horizon)
         reward = run.scale.reward(cost, depth)
         reward[blocked] = 0.0
         at_goal = np.hypot(nxt[:, 0] - goal[0], nxt[:, 1] - goal[1]) <= run.goal_tolerance
         terminal = blocked | at_goal
         if run.braking is not None:
-            fault = run.braking.fault_gap(nxt, g.mu, ev.agent_vel, run.discs, self.spec, run.kind)
+            fault = run.braking.fault_gap(nxt, g.mu, roll, run.discs, self.spec, run.kind)
             unsafe = fault < 0.0
             # graded, not 0: when every state is unsafe (weak brakes, an agent close) the search must
             # still tell the less unsafe ones, where steering may yet find a way out, from the rest
