@@ -48,6 +48,20 @@ class GapCost:
     def from_paths(cls, paths, kind, dt, weight, gap_s=1.5, reach=3.5) -> "GapCost":
         return cls(paths, np.asarray(kind) == VEHICLE, dt, weight, gap_s, reach)
 
+    @classmethod
+    def for_decision(cls, obs, predictor, dt: float, max_depth: int, weight: float, gap_s: float = 1.5,
+                     reach: float = 3.5) -> "GapCost":
+        """The gap term of one decision over the predictor's paths (``decision_paths``, set by its
+        ``root``), else the observed agents at constant velocity over ``max_depth`` steps plus the gap."""
+        n = obs.n_agents
+        paths = getattr(predictor, "decision_paths", None)
+        if paths is None or paths.shape[1] != n:
+            pos = np.nan_to_num(np.asarray(obs.agent_pos, dtype=float)).reshape(n, 2)
+            vel = np.nan_to_num(np.asarray(obs.agent_vel, dtype=float)).reshape(n, 2)
+            t = np.arange(max_depth + int(round(gap_s / dt)) + 1) * dt
+            paths = pos[None] + vel[None] * t[:, None, None]
+        return cls.from_paths(paths, obs.agent_kind, dt, weight, gap_s, reach)
+
     def terms(self, robot: np.ndarray, depth: np.ndarray) -> np.ndarray:
         """(K,) cost of K robot states ``(K, 4)`` at tree depths ``depth`` (K,)."""
         k = len(robot)

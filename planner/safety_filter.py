@@ -102,8 +102,8 @@ class SafetyFilter:
         paths = getattr(pred, "decision_paths", None)
         if paths is None or getattr(pred, "rollout_s", None) is None or paths.ndim != 3 or paths.shape[1] != n:
             return None
-        step = np.array([min(1, paths.shape[0] - 1)])
-        return paths[step[0]], pred.rollout_velocity(step)[0]
+        step = min(1, paths.shape[0] - 1)
+        return paths[step], pred.rollout_velocity(np.array([step]))[0]
 
     def plan(self, obs: Observation) -> Action:
         if self.context is None:

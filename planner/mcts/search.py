@@ -282,7 +282,8 @@ class MCTS:
             kind=np.asarray(obs.agent_kind),
             braking=(cfg.braking or BrakingCheck(decel=strongest_decel(self.action_set.accels))) if cfg.ics else None,
             road=RoadCost(obs.map, self.spec, robot0, cfg.map_weights) if cfg.use_map and obs.map is not None else None,
-            gap=self._gap_cost(obs) if cfg.gap_weight > 0 else None,
+            gap=(GapCost.for_decision(obs, self.predictor, self.spec.dt, cfg.max_depth, cfg.gap_weight, cfg.gap_s,
+                                      cfg.gap_reach) if cfg.gap_weight > 0 else None),
             route=(RouteCost(obs.map, robot0, goal, cfg.route_weight, cfg.route_deadband, cfg.junction_stop_weight,
                              cfg.junction_v_min)
                    if (cfg.route_weight > 0 or cfg.junction_stop_weight > 0) and cfg.use_map and obs.map is not None
@@ -293,19 +294,6 @@ class MCTS:
             self._engine.start(self._run)
         self._run.setup_s = time.perf_counter() - t_setup
         return tree
-
-    def _gap_cost(self, obs: Observation) -> GapCost:
-        """The gap term over the predictor's paths of this decision (``decision_paths``, after ``root``),
-        else the agents at constant velocity."""
-        cfg, dt = self.config, self.spec.dt
-        n = obs.n_agents
-        paths = getattr(self.predictor, "decision_paths", None)
-        if paths is None or paths.shape[1] != n:
-            pos = np.nan_to_num(np.asarray(obs.agent_pos, dtype=float)).reshape(n, 2)
-            vel = np.nan_to_num(np.asarray(obs.agent_vel, dtype=float)).reshape(n, 2)
-            t = np.arange(cfg.max_depth + int(round(cfg.gap_s / dt)) + 1) * dt
-            paths = pos[None] + vel[None] * t[:, None, None]
-        return GapCost.from_paths(paths, obs.agent_kind, dt, cfg.gap_weight, cfg.gap_s, cfg.gap_reach)
 
     def select(self, k: int | None = None):
         """The next batch's selection (does not change the tree)."""
