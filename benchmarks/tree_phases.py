@@ -35,6 +35,7 @@ import numpy as np
 import torch
 
 import planner.mcts.engine as engine_mod
+import planner.mcts.scoring as scoring_mod
 import planner.mcts.search as search_mod
 from planner.braking import BrakingCheck
 from planner.mcts.prior import GoalPrior
@@ -83,7 +84,7 @@ def main(argv=None) -> int:
         timed(engine_mod, fn, f"numba.{name}", record=True)
     timed(search_mod, "select_batch", "numpy.select")
     timed(search_mod, "unicycle_step", "numpy.kinematics")
-    timed(search_mod, "evaluate", "numpy.evaluate")
+    timed(scoring_mod, "evaluate", "numpy.evaluate")
     timed(GoalPrior, "keys", "numpy.prior")
     timed(Tree, "add_children", "numpy.add_children")
     timed(Tree, "backup", "numpy.backup")

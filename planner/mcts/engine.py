@@ -20,7 +20,7 @@ from planner.braking import CROSSING_COS
 from planner.kinematics import unicycle_step
 from planner.mcts.kernels import backup_kernel, expand_kernel, log_table, select_kernel, work_buffers
 from planner.mcts.kernels_score import BOX_PAIR, score_kernel, score_params
-from planner.mcts.search import UNSAFE_SCALE
+from planner.mcts.scoring import UNSAFE_SCALE, extra_cost
 
 _C = np.ascontiguousarray
 
@@ -142,7 +142,7 @@ class CompiledEngine:
         if run.road is not None:  # --- drivable map (planner/map_cost.py), in numpy for the K new nodes ---
             terms = run.road.terms(nxt)
             map_cost, map_block = _C(terms.cost, dtype=f64), _C(terms.offroad, dtype=np.bool_)
-        extra = run.extra_cost(nxt, tree.depth[ids])  # gap acceptance, route: added to the map's cost
+        extra = extra_cost(run, nxt, tree.depth[ids])  # gap acceptance, route: added to the map's cost
         if extra is not None:
             map_cost = _C(map_cost[:len(ids)] + extra, dtype=f64)
         roll = run.rollout(tree.depth[ids]) if run.rollout is not None else None

@@ -1,4 +1,4 @@
-"""Compiled (numba) scoring of new nodes: what :meth:`planner.mcts.search.MCTS._expand` does after the
+"""Compiled (numba) scoring of new nodes: what :func:`planner.mcts.scoring.score_nodes` does after the
 predictor call, in one kernel (:func:`score_kernel`): SEF1/SEF2 (:func:`planner.cost.evaluate`) over the
 footprint gaps (:func:`planner.cost.footprint_gaps`, :func:`planner.footprint.box_box_clearance`), the
 time-to-collision cost and the braking test (:class:`planner.braking.BrakingCheck`), rewards

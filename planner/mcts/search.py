@@ -10,13 +10,8 @@ One iteration:
 2. **expand** each selected node with an untried valid action (goal-directed first, :mod:`planner.mcts.prior`;
    at random with ``prior=False``, as in the paper), the robot moved by
    :func:`unicycle_step`, and ONE batched ``predictor.step`` for all K new nodes;
-3. **evaluate** each new node with SEF1/SEF2 (:mod:`planner.cost`), no rollouts; a node from which the robot
-   could not brake without driving into a predicted agent scores like an overlap (``ics``,
-   :mod:`planner.braking`): the braking distance reaches beyond the tree's few steps; with a drivable map
-   in the observation (and ``use_map``) also its terms (:mod:`planner.map_cost`, computed in numpy for
-   the K new nodes and handed to either engine's scoring): off-road nodes score 0 and end their branch,
-   as overlaps do, and the lane term adds to the node's cost; the optional gap-acceptance and route terms
-   (:mod:`planner.gap_cost`, :mod:`planner.route_cost`, off by default) add to it the same way;
+3. **evaluate** each new node (:mod:`planner.mcts.scoring`: SEF1/SEF2, the braking test, the drivable
+   map's, gap-acceptance and route terms), no rollouts;
 4. **back up** the rewards along the paths (one scatter-add).
 
 Selection (the K descents, vectorised level by level) lives in :mod:`planner.mcts.select`.
@@ -26,26 +21,25 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 
 import numpy as np
 
-from planner.braking import BrakingCheck, strongest_decel
-from planner.cost import SEFS, AgentDiscs, CostWeights, RewardScale, evaluate
+from planner.braking import BrakingCheck
+from planner.cost import SEFS, AgentDiscs, CostWeights, RewardScale
 from planner.kinematics import unicycle_step
 from planner.gap_cost import GapCost
 from planner.map_cost import MapWeights, RoadCost
 from planner.mcts.prior import GoalPrior
 from planner.mcts.reuse import inheritance, replay
+from planner.mcts.scoring import score_nodes, scoring_terms
 from planner.mcts.select import select_batch
 from planner.mcts.tree import Tree
 from planner.route_cost import RouteCost
-from planner.types import ActionSet, Gaussians, Observation, Predictor, RobotSpec
+from planner.types import ActionSet, Observation, Predictor, RobotSpec
 
 DEFAULT_C = math.sqrt(2.0) / 2.0
 ENGINES = ("numba", "numpy")
-UNSAFE_SCALE = 0.1
-"""Reward factor of a node that fails the braking test (times exp(2 * gap), the gap negative)."""
 
 
 @dataclass(frozen=True)
@@ -186,17 +180,6 @@ class _Run:
     setup_s: float = 0.0
     inherited: int = 0
 
-    def extra_cost(self, nxt: np.ndarray, depth: np.ndarray):
-        """The gap and route terms of K new nodes (K,), added to their cost; None when both are off."""
-        if self.gap is None and self.route is None:
-            return None
-        out = np.zeros(len(nxt))
-        if self.gap is not None:
-            out += self.gap.terms(nxt, depth)
-        if self.route is not None:
-            out += self.route.terms(nxt)
-        return out
-
 
 class MCTS:
     """The search over one decision. Reuses its tree arrays across decisions when they fit."""
@@ -256,10 +239,6 @@ class MCTS:
         goal = np.asarray(obs.goal, dtype=float)
         agent_pos = np.nan_to_num(np.asarray(obs.agent_pos, dtype=float)).reshape(n, 2)
         agent_vel = np.nan_to_num(np.asarray(obs.agent_vel, dtype=float)).reshape(n, 2)
-        weights = cfg.weights
-        if cfg.goal_norm:
-            d0 = float(np.hypot(robot0[0] - goal[0], robot0[1] - goal[1]))
-            weights = replace(weights, goal=weights.goal / max(2.0 * d0, 1.0))
         tree = self._tree_for(capacity, n)
         tree.reset(robot0, agent_pos, agent_vel, int(self.valid_mask(robot0[3:4]).sum()), widen=cfg.widen)
         root_state = self.predictor.root(obs)
@@ -275,20 +254,8 @@ class MCTS:
             rng=rng,
             goal=goal,
             goal_tolerance=float(goal_tolerance),
-            discs=AgentDiscs.from_agents(obs.agent_kind, obs.agent_size, obs.agent_heading),
-            weights=weights,
-            scale=RewardScale.from_root(robot0, goal, self.spec, self.action_set, cfg.max_depth, weights),
             prior=GoalPrior(self.action_set, self.spec, goal_tolerance) if cfg.prior else None,
-            kind=np.asarray(obs.agent_kind),
-            braking=(cfg.braking or BrakingCheck(decel=strongest_decel(self.action_set.accels))) if cfg.ics else None,
-            road=RoadCost(obs.map, self.spec, robot0, cfg.map_weights) if cfg.use_map and obs.map is not None else None,
-            gap=(GapCost.for_decision(obs, self.predictor, self.spec.dt, cfg.max_depth, cfg.gap_weight, cfg.gap_s,
-                                      cfg.gap_reach) if cfg.gap_weight > 0 else None),
-            route=(RouteCost(obs.map, robot0, goal, cfg.route_weight, cfg.route_deadband, cfg.junction_stop_weight,
-                             cfg.junction_v_min)
-                   if (cfg.route_weight > 0 or cfg.junction_stop_weight > 0) and cfg.use_map and obs.map is not None
-                   else None),
-            rollout=getattr(self.predictor, "rollout_velocity", None),
+            **scoring_terms(obs, cfg, self.predictor, self.spec, self.action_set, robot0, goal),
         )
         if self._engine is not None:
             self._engine.start(self._run)
@@ -421,7 +388,7 @@ class MCTS:
         """Add the children (parents, actions) (untried already decremented), predict, score and back up
         them and the ``revisit`` leaves; returns the predictor's time (s)."""
         cfg = self.config
-        tree, pool, goal = run.tree, run.pool, run.goal
+        tree, pool = run.tree, run.pool
         now = tree.robot[parents]
         nxt = unicycle_step(now, self._acc[actions], self._yaw[actions], self.spec.dt, self.spec.v_max)
         ids = tree.add_children(parents, actions)
@@ -429,50 +396,7 @@ class MCTS:
         states, g = self.predictor.step(pool.read(tree.pool_id[parents]), now[:, :2], nxt[:, :2])
         pool.write(tree.pool_id[ids], states)
         tp = time.perf_counter() - tp
-        # one conversion to contiguous float64 (a torch predictor hands out float32 views): every later
-        # numpy op on them then runs without casts or strided reads
-        f64 = np.float64
-        g = Gaussians(np.asarray(g.mu, f64, order="C"), np.asarray(g.sigma, f64, order="C"), np.asarray(g.rho, f64, order="C"))
-
-        depth = tree.depth[ids]
-        ev = evaluate(
-            nxt, goal, g, tree.agent_mu[parents], tree.agent_vel[parents], run.discs, self.spec, run.weights, cfg.sef,
-            depth,
-        )
-        cost, blocked = ev.cost, ev.overlap
-        if run.road is not None:  # --- drivable map (planner/map_cost.py): off-road scores like an overlap ---
-            terms = run.road.terms(nxt)
-            cost, blocked = cost + terms.cost, blocked | terms.offroad
-        extra = run.extra_cost(nxt, depth)  # gap acceptance, route (planner/gap_cost.py, route_cost.py)
-        if extra is not None:
-            cost = cost + extra
-        roll = run.rollout(depth) if run.rollout is not None else None  # roll-outs' agent velocity
-        roll = ev.agent_vel if roll is None else roll
-        if run.braking is not None and cfg.ttc_weight > 0.0:
-            ttc = run.braking.time_to_collision(nxt, g.mu, roll, run.discs, self.spec)
-            cost = cost + cfg.ttc_weight * (1.0 - ttc / run.braking.ttc_horizon)
-        reward = run.scale.reward(cost, depth)
-        reward[blocked] = 0.0
-        at_goal = np.hypot(nxt[:, 0] - goal[0], nxt[:, 1] - goal[1]) <= run.goal_tolerance
-        terminal = blocked | at_goal
-        if run.braking is not None:
-            fault = run.braking.fault_gap(nxt, g.mu, roll, run.discs, self.spec, run.kind)
-            unsafe = fault < 0.0
-            # graded, not 0: when every state is unsafe (weak brakes, an agent close) the search must
-            # still tell the less unsafe ones, where steering may yet find a way out, from the rest
-            reward[unsafe] *= UNSAFE_SCALE * np.exp(2.0 * fault[unsafe])
-            if cfg.ics_terminal:
-                terminal = terminal | unsafe
-        tree.robot[ids] = nxt
-        tree.agent_mu[ids] = g.mu
-        tree.agent_sigma[ids] = g.sigma
-        tree.agent_rho[ids] = g.rho
-        tree.agent_vel[ids] = ev.agent_vel
-        tree.reward[ids] = reward
-        tree.terminal[ids] = terminal
-        n_valid = self.valid_mask(nxt[:, 3]).sum(axis=1)
-        tree.untried[ids] = np.where(terminal | (depth >= cfg.max_depth), 0, n_valid)
-
+        reward = score_nodes(run, cfg, self.spec, ids, parents, nxt, g, self.valid_mask(nxt[:, 3]).sum(axis=1))
         if len(revisit):
             tree.backup(np.concatenate([ids, revisit]), np.concatenate([reward, tree.reward[revisit]]))
         else:
