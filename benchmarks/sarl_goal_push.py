@@ -1,7 +1,7 @@
 """Investigation: does the authors' "push human goals away from the robot's goal" rule explain SARL's
 extra timeouts in their testbed?
 
-    python reports/sarl_goal_push.py --paired BATCH_DIR [--episodes 500] [--planner sarl]
+    PYTHONPATH=. python benchmarks/sarl_goal_push.py --paired BATCH_DIR [--episodes 500] [--planner sarl]
         [--check-unmoved 3] [--all] [--out runs/sarl-push.parquet]
 
 Runs ``--planner`` on ``orca_mixed`` scenes of the batch seeds (``episode_seeds(0, n)``) with one change

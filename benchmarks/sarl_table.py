@@ -1,6 +1,6 @@
 """SARL rows beside the authors' published per-episode results, with 95 % confidence intervals.
 
-    python reports/sarl_table.py BATCH_DIR [BATCH_DIR ...] [--authors sarl,sarl_cv] [--planners a,b]
+    PYTHONPATH=. python benchmarks/sarl_table.py BATCH_DIR [BATCH_DIR ...] [--authors sarl,sarl_cv] [--planners a,b]
 
 Reads each batch's ``episodes.parquet`` (``sumo-crowd batch``) and the authors' CSVs
 (``/work/shared/reference/crowdnav-results/<name>.csv``, 500 test episodes in their CrowdNav testbed),
