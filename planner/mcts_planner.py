@@ -83,6 +83,13 @@ class MCTSPlanner:
         self._rng = np.random.default_rng(np.random.SeedSequence([int(seed), int(self.config.seed)]))
         self.last_info = {}
 
+    @property
+    def junction_escape(self):
+        """The last decision's :class:`planner.junction_gap.JunctionGap` when ``junction_escape`` is on (the
+        safety filter spares the same actions the search did), else None."""
+        run = getattr(self._search, "_run", None)
+        return run.junction if self.config.junction_escape and run is not None else None
+
     def plan(self, obs: Observation) -> Action:
         if self._context is None:  # planning without reset: defaults from the observation
             self.reset(PlannerContext(goal=np.asarray(obs.goal), robot_spec=obs.robot_spec), self.config.seed)

@@ -215,7 +215,7 @@ def run_episode(
     (default: ``make_simulator(backend, gui)``). ``max_steps``: optional cap on control steps
     (ends as ``timeout``), e.g. to stop a robot-absent baseline where its paired run ended.
     """
-    from sumo_crowd.planners import make_planner, with_default_checkpoint
+    from sumo_crowd.planners import make_planner, with_default_checkpoint, with_scenario_options
 
     wall0 = time.perf_counter()
     spec = _resolve_spec(spec)
@@ -223,6 +223,7 @@ def run_episode(
     options.setdefault("seed", seed)
     if isinstance(planner_name, str):
         options = with_default_checkpoint(planner_name, spec, options)  # e.g. highway-env's own model
+        options = with_scenario_options(planner_name, spec, options)  # e.g. the intersection's manners
         planner = make_planner(planner_name, **options)
         name = planner_name
     else:

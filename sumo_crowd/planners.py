@@ -33,6 +33,7 @@ import importlib
 import os
 from pathlib import Path
 
+from planner.registry import PRESET_PLANNERS
 from planner.types import Action, Observation, PlannerContext
 from sumo_crowd.errors import UserError
 
@@ -178,6 +179,21 @@ def with_default_checkpoint(name: str, spec, options: dict | None) -> dict:
     if default and uses_checkpoint(name) and "checkpoint" not in out and "predictor" not in out:
         out["checkpoint"] = str(default)
         out["checkpoint_sha256"] = checkpoint_sha256(default)
+    return out
+
+
+def with_scenario_options(name: str, spec, options: dict | None) -> dict:
+    """``options`` plus the scenario's ``traffic_options`` for an MCTS planner (explicit options win;
+    none under ``preset="paper"``, the paper's exact configuration); ``mcts-cv`` then also gets
+    ``lanes=True`` (the cars predicted along their lanes)."""
+    out = dict(options or {})
+    extra = getattr(spec, "traffic_options", None) or {}
+    if not extra or name not in PRESET_PLANNERS or out.get("preset", "default") == "paper":
+        return out
+    for key, value in extra.items():
+        out.setdefault(key, value)
+    if name == "mcts-cv" and "predictor" not in out:
+        out.setdefault("lanes", True)
     return out
 
 

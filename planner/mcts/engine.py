@@ -20,7 +20,7 @@ from planner.braking import CROSSING_COS
 from planner.kinematics import unicycle_step
 from planner.mcts.kernels import backup_kernel, expand_kernel, log_table, select_kernel, work_buffers
 from planner.mcts.kernels_score import BOX_PAIR, score_kernel, score_params
-from planner.mcts.scoring import UNSAFE_SCALE, extra_cost
+from planner.mcts.scoring import UNSAFE_SCALE, escapes, extra_cost
 
 _C = np.ascontiguousarray
 
@@ -147,11 +147,13 @@ class CompiledEngine:
             map_cost = _C(map_cost[:len(ids)] + extra, dtype=f64)
         roll = run.rollout(tree.depth[ids]) if run.rollout is not None else None
         roll = self._no_roll if roll is None else _C(roll, dtype=f64)
+        escape = escapes(run, nxt, tree.depth[ids], self.mcts.config.junction_escape)
+        escape = self._no_map_block if escape is None else _C(escape, dtype=np.bool_)
         m = score_kernel(
             ids, parents, nxt, _C(g.mu, dtype=f64), _C(g.sigma, dtype=f64), _C(g.rho, dtype=f64), revisit, self._goal,
             self._scale, self._ttc_times, self._veh, self._half, self._a_h, self._a_c, self._a_s, self._a_rad,
             self._lo, self._hi, self._params, tree.robot, tree.agent_mu, tree.agent_sigma, tree.agent_rho,
             tree.agent_vel, tree.reward, tree.terminal, tree.untried, tree.depth, self._pre, self._vel, self._leaves,
-            self._back, map_cost, map_block, roll)
+            self._back, map_cost, map_block, roll, escape)
         backup_kernel(self._leaves[:m], self._back[:m], tree.ancestors, tree.visits, tree.value_sum, tree.untried,
                       tree.n_children, tree.avail, *self._widen)

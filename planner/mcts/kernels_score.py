@@ -262,7 +262,7 @@ def _social(x, y, rc, rs, mu, sigma, rho, i, vel, prev_vel, par, depth, veh, hal
 @jit
 def score_kernel(ids, parents, nxt, mu, sigma, rho, revisit, goal, scale, ttc_times, veh, half, a_h, a_c, a_s, a_rad,
                  speed_lo, speed_hi, p, robot, agent_mu, agent_sigma, agent_rho, agent_vel, reward, terminal, untried,
-                 depth, pre, vel, leaves, back, map_cost, map_block, roll):
+                 depth, pre, vel, leaves, back, map_cost, map_block, roll, escape):
     """Score the new nodes ``ids`` (children of ``parents``, robot states ``nxt``, predicted Gaussians
     ``mu``/``sigma``/``rho``) and write them into the tree; list the leaves to back up (the new nodes,
     then the ``revisit`` leaves) in ``leaves`` and their rewards in ``back``; returns how many. Scratch
@@ -271,7 +271,9 @@ def score_kernel(ids, parents, nxt, mu, sigma, rho, revisit, goal, scale, ttc_ti
     (:mod:`planner.map_cost`, computed by the caller; zeros / False without a map): the cost adds to the
     node's, a blocked (off-road) node scores like an overlap. ``roll`` (K, N, 2): the agents' velocity in
     the roll-outs (braking test, time to collision) of each new node, from the predictor
-    (``rollout_velocity``); empty (0, 0, 2): the implied velocity of the step, as everywhere else."""
+    (``rollout_velocity``); empty (0, 0, 2): the implied velocity of the step, as everywhere else.
+    ``escape`` (>= K,): nodes spared the braking test (driving through a junction,
+    :meth:`planner.junction_gap.JunctionGap.escapes`; False without)."""
     k = len(ids)
     n_agents = len(veh)
     n_act = len(speed_lo)
@@ -315,7 +317,7 @@ def score_kernel(ids, parents, nxt, mu, sigma, rho, revisit, goal, scale, ttc_ti
                 cost = cost + p[P_TTC_W] * (1.0 - ttc / p[P_HORIZON])
             z = (p[P_ROOT_COST] - cost) / scale[min(d, n_scale - 1)]
             rew = 0.5 + 0.5 * min(z, 1.0) if z >= 0.0 else 0.5 * math.exp(min(z, 0.0))
-            if ics:
+            if ics and not escape[i]:
                 fault = fault_gap_one(x, y, rc, rs, v, mu, i, rvel, veh, half, a_c, a_s, a_rad, disc, hl, hw, r_robot,
                                       pre, dt, p[P_DECEL], int(p[P_BRAKE_STEPS]), p[P_MARGIN0], p[P_MARGIN_RATE],
                                       p[P_V_FAULT], p[P_CROSSING_COS])

@@ -9,11 +9,14 @@ K new robot states and their agents' predicted Gaussians become rewards and term
 * with a drivable map in the observation (and ``use_map``) its terms (:mod:`planner.map_cost`, computed
   in numpy for the K new nodes and handed to either engine's scoring): off-road nodes score 0 and end
   their branch, as overlaps do, and the lane term adds to the node's cost;
-* the optional gap-acceptance and route terms (:mod:`planner.gap_cost`, :mod:`planner.route_cost`, off by
-  default) add to it the same way (:func:`extra_cost`);
+* the optional gap-acceptance, route and stop-line terms (:mod:`planner.gap_cost`,
+  :mod:`planner.route_cost`, :mod:`planner.junction_gap`; off by default, on in ``intersection-v0``) add to
+  it the same way (:func:`extra_cost`);
 * with ``ics``, the time-to-collision cost, and the braking test (:mod:`planner.braking`): a node from
   which the robot could not brake without driving into a predicted agent scores like an overlap (graded,
-  :data:`UNSAFE_SCALE`): the braking distance reaches beyond the tree's few steps.
+  :data:`UNSAFE_SCALE`): the braking distance reaches beyond the tree's few steps; with
+  ``junction_escape`` a node in a junction that can drive through it clear of the crossing cars is spared
+  it (:func:`escapes`).
 """
 
 from __future__ import annotations
@@ -26,6 +29,7 @@ import numpy as np
 from planner.braking import BrakingCheck, strongest_decel
 from planner.cost import AgentDiscs, RewardScale, evaluate
 from planner.gap_cost import GapCost
+from planner.junction_gap import JunctionGap
 from planner.map_cost import RoadCost
 from planner.route_cost import RouteCost
 from planner.types import ActionSet, Gaussians, Observation, Predictor, RobotSpec
@@ -60,19 +64,31 @@ def scoring_terms(obs: Observation, cfg: "SearchConfig", predictor: Predictor, s
                if (cfg.route_weight > 0 or cfg.junction_stop_weight > 0) and cfg.use_map and obs.map is not None
                else None),
         rollout=getattr(predictor, "rollout_velocity", None),
+        junction=(JunctionGap.for_decision(obs, predictor, spec, action_set, goal, cfg.junction_gap_weight,
+                                           cfg.junction_gap_s, cfg.junction_decel)
+                  if (cfg.junction_gap_weight > 0 or cfg.junction_escape) and cfg.use_map else None),
     )
 
 
 def extra_cost(run: "_Run", nxt: np.ndarray, depth: np.ndarray):
-    """The gap and route terms of K new nodes (K,), added to their cost; None when both are off."""
-    if run.gap is None and run.route is None:
+    """The gap, route and stop-line terms of K new nodes (K,), added to their cost; None when all are off."""
+    if run.gap is None and run.route is None and run.junction is None:
         return None
     out = np.zeros(len(nxt))
     if run.gap is not None:
         out += run.gap.terms(nxt, depth)
     if run.route is not None:
         out += run.route.terms(nxt)
+    if run.junction is not None:
+        out += run.junction.terms(nxt, depth)
     return out
+
+
+def escapes(run: "_Run", nxt: np.ndarray, depth: np.ndarray, on: bool):
+    """(K,) the new nodes spared the braking test (driving through the junction), None when none can be."""
+    if not on or run.junction is None:
+        return None
+    return run.junction.escapes(nxt, depth)
 
 
 def score_nodes(run: "_Run", cfg: "SearchConfig", spec: RobotSpec, ids: np.ndarray, parents: np.ndarray,
@@ -110,6 +126,9 @@ def score_nodes(run: "_Run", cfg: "SearchConfig", spec: RobotSpec, ids: np.ndarr
     if run.braking is not None:
         fault = run.braking.fault_gap(nxt, g.mu, roll, run.discs, spec, run.kind)
         unsafe = fault < 0.0
+        spared = escapes(run, nxt, depth, cfg.junction_escape)  # driving through the junction instead
+        if spared is not None:
+            unsafe &= ~spared
         # graded, not 0: when every state is unsafe (weak brakes, an agent close) the search must
         # still tell the less unsafe ones, where steering may yet find a way out, from the rest
         reward[unsafe] *= UNSAFE_SCALE * np.exp(2.0 * fault[unsafe])

@@ -29,6 +29,7 @@ from planner.braking import BrakingCheck
 from planner.cost import SEFS, AgentDiscs, CostWeights, RewardScale
 from planner.kinematics import unicycle_step
 from planner.gap_cost import GapCost
+from planner.junction_gap import JunctionGap
 from planner.map_cost import MapWeights, RoadCost
 from planner.mcts.prior import GoalPrior
 from planner.mcts.reuse import inheritance, replay
@@ -112,6 +113,14 @@ class SearchConfig:
     """With a directed map: cost of a node standing or creeping (below ``junction_v_min``) on the junction
     lane of its route (:mod:`planner.route_cost`, "keeping the junction clear"); 0: off."""
     junction_v_min: float = 3.0
+    junction_gap_weight: float = 0.0
+    """With a directed map: cost per metre a node could no longer stop before its route's junction while a
+    crossing vehicle's predicted window blocks its way through (:mod:`planner.junction_gap`); 0: off."""
+    junction_gap_s: float = 0.5
+    junction_decel: float = 3.0
+    junction_escape: bool = False
+    """With a directed map: a node in its route's junction that may drive through it clear of every
+    crossing vehicle's window is spared the braking test (:meth:`planner.junction_gap.JunctionGap.escapes`)."""
 
     def __post_init__(self):
         if self.reuse_charge not in ("calls", "nodes"):
@@ -122,6 +131,8 @@ class SearchConfig:
             raise ValueError("gap_weight and gap_s must be >= 0 and gap_reach > 0")
         if self.route_weight < 0 or self.route_deadband < 0 or self.junction_stop_weight < 0:
             raise ValueError("route_weight, route_deadband and junction_stop_weight must be >= 0")
+        if self.junction_gap_weight < 0 or self.junction_gap_s < 0 or not self.junction_decel > 0:
+            raise ValueError("junction_gap_weight and junction_gap_s must be >= 0 and junction_decel > 0")
         if not self.junction_v_min > 0:
             raise ValueError(f"junction_v_min must be > 0, got {self.junction_v_min}")
         if self.engine not in ENGINES:
@@ -175,6 +186,7 @@ class _Run:
     road: RoadCost | None = None  # drivable map terms (planner/map_cost.py); None: no map / map off
     gap: GapCost | None = None  # gap acceptance (planner/gap_cost.py); None: off
     route: RouteCost | None = None  # keeping to the route's lanes (planner/route_cost.py); None: off
+    junction: JunctionGap | None = None  # the stop line (planner/junction_gap.py); None: off or not here
     rollout: object = None  # the predictor's ``rollout_velocity`` (depth -> (K, N, 2) or None); None: none
     predictor_s: float = 0.0
     setup_s: float = 0.0

@@ -55,6 +55,15 @@ class HighwaySpec:
     env_config: dict = field(default_factory=dict)
     description: str = ""
     default_checkpoint: str | None = None
+    traffic_options: dict = field(default_factory=dict)
+    """Options every MCTS planner gets on this scenario unless told otherwise (not under ``--preset
+    paper``); with any, ``mcts-cv`` also predicts the cars along their lanes (``lanes``). See
+    :func:`sumo_crowd.planners.with_scenario_options`."""
+
+
+# the road vehicle's junction manners (docs/road.md, "The stop line"): keep to the route's lanes, wait
+# at the stop line for a gap in the crossing streams, and once in the junction drive through it
+INTERSECTION_TRAFFIC = {"route_weight": 2.0, "junction_gap_weight": 2.0, "junction_escape": True}
 
 
 _SCENARIOS: dict[str, HighwaySpec] = {
@@ -70,6 +79,7 @@ _SCENARIOS: dict[str, HighwaySpec] = {
         destination="o1",
         description="4-way intersection, ego turns left (destination o1) across priority traffic",
         default_checkpoint=str(MODELS_DIR / "highway_intersection_dt1"),
+        traffic_options=INTERSECTION_TRAFFIC,
     ),
     "highway-v0": HighwaySpec(
         name="highway-v0",

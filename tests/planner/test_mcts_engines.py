@@ -17,6 +17,7 @@ from planner.types import PEDESTRIAN, VEHICLE, ActionSet, Gaussians, PlannerCont
 ROBOT_SET = ActionSet.for_robot(1.0, 2.0, 0.2)  # the SUMO robot's action set
 RECT = RobotSpec()
 DISC = RobotSpec.disc(0.4, 2.0, 0.2)
+CAR = RobotSpec(length=5.0, width=2.0, v_max=10.0, dt=0.2)
 
 
 class ReactivePredictor:
@@ -73,6 +74,26 @@ def traffic(spec):
     return replace(obs, agent_kind=kind, agent_size=size, agent_heading=heading)
 
 
+JUNCTION = DrivableMap.from_shapes([Lane(np.array([[-40.0, 0.0], [0.0, 0.0]]), 4.0),
+                                    Lane(np.array([[0.0, 0.0], [12.0, 0.0]]), 4.0),
+                                    Lane(np.array([[12.0, 0.0], [60.0, 0.0]]), 4.0),
+                                    Lane(np.array([[6.0, -40.0], [6.0, 40.0]]), 4.0)], resolution=0.25)
+
+
+def junction(x0):
+    """A car (the robot) at x0 on an eastbound road through a junction (x 0..12) that a northbound stream
+    crosses at x = 6 (planner/junction_gap.py: before the stop line, or inside the junction)."""
+    def make(spec):
+        obs = make_obs([(6.0, -14.0, 0.0, 8.0), (6.0, -45.0, 0.0, 9.0), (25.0, 0.0, 5.0, 0.0)],
+                       robot=(x0, 0, 0.0, 6.0), goal=(40, 0), spec=spec)
+        size = np.full((3, 2), [4.5, 1.8])
+        return replace(obs, map=JUNCTION, agent_kind=np.full(3, VEHICLE, dtype=np.int8), agent_size=size,
+                       agent_heading=np.arctan2(obs.agent_vel[:, 1], obs.agent_vel[:, 0]))
+
+    make.__name__ = f"junction_{x0:g}"
+    return make
+
+
 def empty(spec):
     return make_obs([], robot=(0, 0, 0.0, 0.5), goal=(6, 2), spec=spec)
 
@@ -124,6 +145,8 @@ CASES = {
     "k40-gap-traffic-rect": (dict(k=40, gap_weight=10.0, gap_s=1.0), traffic, RECT, 14),
     "k12-gap-map-traffic-disc": (dict(k=12, gap_weight=4.0), on_road(traffic, EDGE_DISC), DISC, 25),
     "k40-route-map-peds-rect": (dict(k=40, route_weight=2.0, route_deadband=0.2), on_road(crowd, EDGE), RECT, 14),
+    "k40-junction-gap-car": (dict(k=40, junction_gap_weight=2.0), junction(-14.0), CAR, 14),
+    "k12-junction-escape-car": (dict(k=12, junction_gap_weight=2.0, junction_escape=True), junction(2.0), CAR, 25),
 }
 
 

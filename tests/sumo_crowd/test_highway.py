@@ -231,3 +231,17 @@ def test_highway_v0_map_is_cropped_around_the_ego():
     x0, _, x1, _ = sim.drivable_map.bounds
     ego = frames[0].robot[0]
     assert x0 <= ego - 90.0 and x1 >= ego + 200.0 and x1 - x0 < 600.0
+
+
+def test_the_intersection_gives_mcts_planners_its_traffic_options():
+    from sumo_crowd.planners import with_scenario_options
+
+    spec = make_highway_scenario("intersection-v0")
+    cv = with_scenario_options("mcts-cv", spec, {"iterations": 5})
+    assert cv["lanes"] is True and cv["junction_escape"] is True and cv["junction_gap_weight"] > 0
+    assert cv["route_weight"] > 0 and cv["iterations"] == 5
+    rnn = with_scenario_options("mcts-rnn", spec, {"junction_gap_weight": 0.0})
+    assert "lanes" not in rnn and rnn["junction_gap_weight"] == 0.0  # explicit options win
+    assert with_scenario_options("mcts-cv", spec, {"preset": "paper"}) == {"preset": "paper"}
+    assert with_scenario_options("potential-field", spec, {}) == {}
+    assert with_scenario_options("mcts-cv", make_highway_scenario("highway-v0"), {}) == {}

@@ -1,0 +1,192 @@
+"""Waiting at the junction's stop line: gap acceptance along the robot's route.
+
+The tree is about a second deep at 10 m/s (20 m), less than the robot needs to stop, so the search
+alone notices a stream of crossing cars only once it is inside the junction, stops there (in the way
+of the cars that turn, and of those that yield to it: gridlock) or creeps into a crossing lane. A
+driver decides at the stop line: go if the junction is clear while it drives through, else stop
+before it. :class:`JunctionGap` does that for one decision, along the robot's route through the lane
+graph (:func:`planner.route_cost.route_lanes`: approach lane, the junction's turning lane, exit):
+
+* the **junction** is the route's part on junction lanes (lanes with predecessors and successors);
+  its start is the **stop line**;
+* each vehicle moving at the decision, followed along its predicted path (the predictor's
+  ``decision_paths``, e.g. along its lanes, :class:`planner.predictors.lanes.LanePredictor`; else
+  constant velocity), **occupies** the junction while its centre is within ``reach`` of the route
+  there and it crosses the route (more than 30 degrees off its direction; a car driving along the
+  route is a leader or a follower, for the search): a time window and a stretch of the route;
+* a node **may go** if, driving on along the route as fast as the robot can (the action set's
+  largest speed gain per step, up to ``v_max``), its body passes no vehicle's stretch within that
+  vehicle's window widened by ``gap_s`` on both sides;
+* a node that may not go pays ``weight`` per metre it could no longer stop before the stop line at
+  ``decel``: ``max(v^2 / (2 decel) - (distance from its front to the line), 0)`` (a node beyond the
+  line that may not go pays at least the metres it is beyond it).
+
+Once the robot's front is past the stop line at the decision, it is committed: the cost is off.
+
+**Driving through as the way out** (``SearchConfig.junction_escape``): in a junction the braking test
+(:mod:`planner.braking`) counts every crossing car, so a robot that has entered one sees each of its
+states as inevitable-collision states (braking would stop it in a car's path) and stops, where driving
+on was safe. A node on the route before the junction's end that may go (above) is then spared the
+braking test (:meth:`JunctionGap.escapes`) once its front is past the stop line (before it, the braking
+test keeps its distance to a queue at the junction); its cost terms (proximity, time to collision) still
+apply.
+
+Both are off unless ``SearchConfig.junction_gap_weight`` / ``junction_escape`` say otherwise.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from planner.gap_cost import CROSSING_COS
+from planner.predictors.lanes import lane_graph
+from planner.route_cost import route_lanes
+from planner.types import VEHICLE
+
+LINE_SLACK = 1.0
+"""A robot whose front is less than this (m) past the stop line still counts as before it (it may have
+stopped a little late)."""
+HORIZON_S = 8.0
+"""How far ahead the vehicles' windows are looked for (constant velocity when the predictor has no paths)."""
+
+
+def _project(points: np.ndarray, a: np.ndarray, d: np.ndarray, length: np.ndarray, s0: np.ndarray):
+    """For points (P, 2): (arc position, distance, segment index) of the nearest point of the polyline
+    of segments a + t d, t in [0, length], starting at arc positions s0."""
+    rel = points[:, None, :] - a[None]
+    t = np.clip((rel * d[None]).sum(-1), 0.0, length[None])  # (P, S)
+    off = rel - t[..., None] * d[None]
+    dist = np.hypot(off[..., 0], off[..., 1])
+    seg = np.argmin(dist, axis=1)
+    rows = np.arange(len(points))
+    return s0[seg] + t[rows, seg], dist[rows, seg], seg
+
+
+def time_to_cover(dist: np.ndarray, v0: np.ndarray, accel: float, v_max: float) -> np.ndarray:
+    """Seconds to drive ``dist`` m (<= 0: 0) from speed ``v0``, speeding up at ``accel`` up to ``v_max``."""
+    dist = np.maximum(dist, 0.0)
+    v0 = np.minimum(v0, v_max)
+    t_acc = (v_max - v0) / accel
+    d_acc = 0.5 * (v0 + v_max) * t_acc
+    t_short = (np.sqrt(v0 * v0 + 2.0 * accel * dist) - v0) / accel
+    return np.where(dist <= d_acc, t_short, t_acc + (dist - d_acc) / v_max)
+
+
+class JunctionGap:
+    """The stop-line term of one decision (module doc). Build it with :meth:`for_decision`."""
+
+    def __init__(self, route: tuple, junction: tuple[float, float], windows: np.ndarray, dt: float,
+                 half_length: float, accel: float, v_max: float, decel: float, weight: float, gap_s: float,
+                 before_line: bool = True):
+        self.route = route  # (seg_a, seg_dir, seg_len, seg_s0) of the route's polyline
+        self.s_in, self.s_out = junction
+        self.windows = windows  # (M, 4): t_in, t_out, s_lo, s_hi of each occupying vehicle
+        self.dt, self.half = float(dt), float(half_length)
+        self.accel, self.v_max, self.decel = float(accel), float(v_max), float(decel)
+        self.weight, self.gap_s = float(weight), float(gap_s)
+        self.before_line = bool(before_line)
+        """The robot's front was before the stop line at the decision (else the cost is off)."""
+
+    @classmethod
+    def for_decision(cls, obs, predictor, spec, action_set, goal, weight: float, gap_s: float = 0.5,
+                     decel: float = 3.0, reach: float = 2.5, min_speed: float = 0.5) -> "JunctionGap | None":
+        """The term of this decision, or None where it does not apply: no directed map, no route, no
+        junction on the route, or the robot already beyond the junction."""
+        drivable = obs.map
+        if drivable is None or not getattr(drivable, "directed", False):
+            return None
+        graph = lane_graph(drivable)
+        robot = np.asarray(obs.robot, dtype=float)
+        lanes = route_lanes(graph, robot, np.asarray(goal, dtype=float))
+        if not lanes:
+            return None
+        has_pred = np.zeros(graph.n_lanes, dtype=bool)
+        for nxt in graph.successors:
+            has_pred[list(nxt)] = True
+        idx = np.concatenate([np.arange(graph.lane_first[i], graph.lane_first[i + 1]) for i in lanes])
+        seg_lane = graph.seg_lane[idx]
+        a, d, ln = graph.seg_a[idx], graph.seg_dir[idx], graph.seg_len[idx]
+        s0 = np.concatenate([[0.0], np.cumsum(ln)[:-1]])
+        inner = np.array([has_pred[i] and len(graph.successors[i]) > 0 for i in seg_lane])
+        if not inner.any():
+            return None
+        s_in, s_out = float(s0[inner].min()), float((s0 + ln)[inner].max())
+        half = 0.5 * spec.length
+        s_robot = _project(robot[None, :2], a, d, ln, s0)[0][0]
+        if s_robot - half > s_out:
+            return None  # through the junction
+        n = obs.n_agents
+        vehicle = np.asarray(obs.agent_kind) == VEHICLE
+        paths = getattr(predictor, "decision_paths", None)
+        if paths is None or paths.ndim != 3 or paths.shape[1] != n:
+            pos = np.nan_to_num(np.asarray(obs.agent_pos, dtype=float)).reshape(n, 2)
+            vel = np.nan_to_num(np.asarray(obs.agent_vel, dtype=float)).reshape(n, 2)
+            t = np.arange(int(math.ceil(HORIZON_S / spec.dt)) + 1) * spec.dt
+            paths = pos[None] + vel[None] * t[:, None, None]
+        paths = np.asarray(paths, dtype=float)
+        step = np.diff(paths, axis=0)
+        step = np.concatenate([step, step[-1:]], axis=0) if len(step) else np.zeros_like(paths)
+        speed = np.hypot(step[..., 0], step[..., 1]) / spec.dt  # (T + 1, N)
+        keep = vehicle & (speed[0] >= min_speed)
+        windows = np.zeros((0, 4))
+        if keep.any():
+            jz = np.nonzero(inner)[0]
+            pts = paths[:, keep]  # (T + 1, M, 2)
+            t_n, m = pts.shape[:2]
+            s, dist, seg = _project(pts.reshape(-1, 2), a[jz], d[jz], ln[jz], s0[jz])
+            s, dist, seg = s.reshape(t_n, m), dist.reshape(t_n, m), jz[seg].reshape(t_n, m)
+            dirs = step[:, keep] / np.maximum(speed[:, keep] * spec.dt, 1e-12)[..., None]
+            along = np.abs((dirs * d[seg]).sum(-1))
+            inside = (dist < reach) & (along < CROSSING_COS) & (speed[:, keep] >= min_speed)
+            rows = []
+            times = np.arange(t_n) * spec.dt
+            for v in range(m):
+                hit = np.nonzero(inside[:, v])[0]
+                if len(hit):
+                    rows.append((times[hit].min(), times[hit].max(), s[hit, v].min(), s[hit, v].max()))
+            if rows:
+                windows = np.asarray(rows, dtype=float)
+        accel = max(float(np.max(action_set.accels)), 1e-6) / spec.dt
+        return cls((a, d, ln, s0), (s_in, s_out), windows, spec.dt, half, accel, spec.v_max, decel, weight, gap_s,
+                   before_line=s_robot + half <= s_in + LINE_SLACK)
+
+    def may_go(self, states: np.ndarray, depth: np.ndarray) -> np.ndarray:
+        """(K,) whether each node can drive through without meeting a vehicle's window (module doc)."""
+        k = len(states)
+        if len(self.windows) == 0 or k == 0:
+            return np.ones(k, dtype=bool)
+        s, _, _ = _project(states[:, :2], *self.route)
+        t0 = np.asarray(depth, dtype=float) * self.dt
+        v = states[:, 3]
+        t_in, t_out, s_lo, s_hi = self.windows.T
+        reach = self.half + 1.0  # the robot's half length and a car's half width
+        enter = t0[:, None] + time_to_cover(s_lo[None] - reach - s[:, None], v[:, None], self.accel, self.v_max)
+        leave = t0[:, None] + time_to_cover(s_hi[None] + reach - s[:, None], v[:, None], self.accel, self.v_max)
+        clash = (enter < t_out[None] + self.gap_s) & (leave > t_in[None] - self.gap_s)
+        return ~clash.any(axis=1)
+
+    def terms(self, states: np.ndarray, depth: np.ndarray) -> np.ndarray:
+        """(K,) cost of K robot states ``(K, 4)`` at tree depths ``depth`` (K,)."""
+        k = len(states)
+        out = np.zeros(k)
+        if len(self.windows) == 0 or k == 0 or not self.before_line or self.weight == 0.0:
+            return out
+        states = np.asarray(states, dtype=float)
+        blocked = ~self.may_go(states, depth)
+        if not blocked.any():
+            return out
+        s, _, _ = _project(states[blocked, :2], *self.route)
+        to_line = self.s_in - (s + self.half)
+        v = states[blocked, 3]
+        out[blocked] = self.weight * np.maximum(v * v / (2.0 * self.decel) - to_line, 0.0)
+        return out
+
+    def escapes(self, states: np.ndarray, depth: np.ndarray) -> np.ndarray:
+        """(K,) nodes spared the braking test: on the route in the junction (front past the stop line, rear
+        not past its end), and free to go."""
+        states = np.asarray(states, dtype=float)
+        s, dist, _ = _project(states[:, :2], *self.route)
+        on_route = (s + self.half > self.s_in) & (s - self.half <= self.s_out) & (dist < 2.0)
+        return on_route & self.may_go(states, depth)
