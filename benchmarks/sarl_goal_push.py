@@ -24,6 +24,7 @@ import argparse
 import json
 import sys
 from dataclasses import replace
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -48,6 +49,11 @@ def main() -> None:
     ap.add_argument("--all", action="store_true", help="run every seed, not only those with a moved goal")
     ap.add_argument("--out", default="runs/sarl-push.parquet")
     args = ap.parse_args()
+    try:  # before the episodes run, so that their results cannot be lost to a missing folder
+        Path(args.out).parent.mkdir(parents=True, exist_ok=True)
+    except OSError as err:
+        print(f"sarl_goal_push: cannot write {args.out}: {err}", file=sys.stderr)
+        sys.exit(2)
     import sumo_crowd.sim.orca as orca
     from sumo_crowd.batch import episode_seeds
     from sumo_crowd.episode import run_episode

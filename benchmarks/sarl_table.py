@@ -24,6 +24,7 @@ was stopped early beside full ones on the same scenes (the authors' rows keep th
 from __future__ import annotations
 
 import argparse
+import json
 import sys
 from pathlib import Path
 
@@ -117,6 +118,7 @@ def main() -> None:
     for name in filter(None, args.authors.split(",")):
         table.append(rows(authors_episodes(name), f"{name} (authors)"))
     print(to_markdown(pd.DataFrame(table)))
+    print("RESULT " + json.dumps({"benchmark": "sarl_table", "batches": args.batches, "rows": table}, default=str))
 
 
 if __name__ == "__main__":
