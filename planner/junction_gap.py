@@ -88,12 +88,24 @@ class JunctionGap:
         self.weight, self.gap_s = float(weight), float(gap_s)
         self.before_line = bool(before_line)
         """The robot's front was before the stop line at the decision (else the cost is off)."""
+        self._last = (None, None, None)  # the last batch: its states, their place on the route and whether
+        # they may go (one batch is asked for its cost and then for its escapes)
+
+    def _place(self, states: np.ndarray):
+        """(arc position, distance) on the route of K robot states (the last batch's kept)."""
+        if self._last[0] is not states:
+            s, dist, _ = _project(states[:, :2], *self.route)
+            self._last = (states, (s, dist), None)
+        return self._last[1]
 
     @classmethod
     def for_decision(cls, obs, predictor, spec, action_set, goal, weight: float, gap_s: float = 0.5,
-                     decel: float = 3.0, reach: float = 2.5, min_speed: float = 0.5) -> "JunctionGap | None":
+                     decel: float = 3.0, reach: float = 2.5, min_speed: float = 0.5,
+                     tree_reach: float | None = None) -> "JunctionGap | None":
         """The term of this decision, or None where it does not apply: no directed map, no route, no
-        junction on the route, or the robot already beyond the junction."""
+        junction on the route, or the robot already beyond the junction. ``tree_reach`` (m): how far along
+        the route the tree's nodes can be from the robot; the nodes are then placed on that stretch of the
+        route only (10 m more each way), which is all they can be nearest to (None: the whole route)."""
         drivable = obs.map
         if drivable is None or not getattr(drivable, "directed", False):
             return None
@@ -149,7 +161,11 @@ class JunctionGap:
             if rows:
                 windows = np.asarray(rows, dtype=float)
         accel = max(float(np.max(action_set.accels)), 1e-6) / spec.dt
-        return cls((a, d, ln, s0), (s_in, s_out), windows, spec.dt, half, accel, spec.v_max, decel, weight, gap_s,
+        route = (a, d, ln, s0)
+        if tree_reach is not None:
+            near = (s0 + ln >= s_robot - half - 10.0) & (s0 <= s_robot + tree_reach + half + 10.0)
+            route = (a[near], d[near], ln[near], s0[near])
+        return cls(route, (s_in, s_out), windows, spec.dt, half, accel, spec.v_max, decel, weight, gap_s,
                    before_line=s_robot + half <= s_in + LINE_SLACK)
 
     def may_go(self, states: np.ndarray, depth: np.ndarray) -> np.ndarray:
@@ -157,15 +173,21 @@ class JunctionGap:
         k = len(states)
         if len(self.windows) == 0 or k == 0:
             return np.ones(k, dtype=bool)
-        s, _, _ = _project(states[:, :2], *self.route)
+        s, _ = self._place(states)
+        if self._last[2] is not None and self._last[2][0] is depth:
+            return self._last[2][1]
         t0 = np.asarray(depth, dtype=float) * self.dt
         v = states[:, 3]
         t_in, t_out, s_lo, s_hi = self.windows.T
         reach = self.half + 1.0  # the robot's half length and a car's half width
-        enter = t0[:, None] + time_to_cover(s_lo[None] - reach - s[:, None], v[:, None], self.accel, self.v_max)
-        leave = t0[:, None] + time_to_cover(s_hi[None] + reach - s[:, None], v[:, None], self.accel, self.v_max)
+        ends = np.concatenate([s_lo - reach, s_hi + reach])[None] - s[:, None]  # (K, 2M): enter, leave
+        times = t0[:, None] + time_to_cover(ends, v[:, None], self.accel, self.v_max)
+        m = len(s_lo)
+        enter, leave = times[:, :m], times[:, m:]
         clash = (enter < t_out[None] + self.gap_s) & (leave > t_in[None] - self.gap_s)
-        return ~clash.any(axis=1)
+        go = ~clash.any(axis=1)
+        self._last = (self._last[0], self._last[1], (depth, go))
+        return go
 
     def terms(self, states: np.ndarray, depth: np.ndarray) -> np.ndarray:
         """(K,) cost of K robot states ``(K, 4)`` at tree depths ``depth`` (K,)."""
@@ -177,7 +199,7 @@ class JunctionGap:
         blocked = ~self.may_go(states, depth)
         if not blocked.any():
             return out
-        s, _, _ = _project(states[blocked, :2], *self.route)
+        s = self._place(states)[0][blocked]
         to_line = self.s_in - (s + self.half)
         v = states[blocked, 3]
         out[blocked] = self.weight * np.maximum(v * v / (2.0 * self.decel) - to_line, 0.0)
@@ -187,6 +209,6 @@ class JunctionGap:
         """(K,) nodes spared the braking test: on the route in the junction (front past the stop line, rear
         not past its end), and free to go."""
         states = np.asarray(states, dtype=float)
-        s, dist, _ = _project(states[:, :2], *self.route)
+        s, dist = self._place(states)
         on_route = (s + self.half > self.s_in) & (s - self.half <= self.s_out) & (dist < 2.0)
         return on_route & self.may_go(states, depth)

@@ -142,12 +142,13 @@ class CompiledEngine:
         if run.road is not None:  # --- drivable map (planner/map_cost.py), in numpy for the K new nodes ---
             terms = run.road.terms(nxt)
             map_cost, map_block = _C(terms.cost, dtype=f64), _C(terms.offroad, dtype=np.bool_)
-        extra = extra_cost(run, nxt, tree.depth[ids])  # gap acceptance, route: added to the map's cost
+        depth = tree.depth[ids]
+        extra = extra_cost(run, nxt, depth)  # gap acceptance, route, stop line: added to the map's cost
         if extra is not None:
             map_cost = _C(map_cost[:len(ids)] + extra, dtype=f64)
-        roll = run.rollout(tree.depth[ids]) if run.rollout is not None else None
+        roll = run.rollout(depth) if run.rollout is not None else None
         roll = self._no_roll if roll is None else _C(roll, dtype=f64)
-        escape = escapes(run, nxt, tree.depth[ids], self.mcts.config.junction_escape)
+        escape = escapes(run, nxt, depth, self.mcts.config.junction_escape)
         escape = self._no_map_block if escape is None else _C(escape, dtype=np.bool_)
         m = score_kernel(
             ids, parents, nxt, _C(g.mu, dtype=f64), _C(g.sigma, dtype=f64), _C(g.rho, dtype=f64), revisit, self._goal,

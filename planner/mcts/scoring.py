@@ -65,7 +65,8 @@ def scoring_terms(obs: Observation, cfg: "SearchConfig", predictor: Predictor, s
                else None),
         rollout=getattr(predictor, "rollout_velocity", None),
         junction=(JunctionGap.for_decision(obs, predictor, spec, action_set, goal, cfg.junction_gap_weight,
-                                           cfg.junction_gap_s, cfg.junction_decel)
+                                           cfg.junction_gap_s, cfg.junction_decel,
+                                           tree_reach=spec.v_max * spec.dt * cfg.max_depth)
                   if (cfg.junction_gap_weight > 0 or cfg.junction_escape) and cfg.use_map else None),
     )
 
