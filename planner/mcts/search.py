@@ -14,23 +14,25 @@ One iteration:
    map's, gap-acceptance and route terms), no rollouts;
 4. **back up** the rewards along the paths (one scatter-add).
 
-Selection (the K descents, vectorised level by level) lives in :mod:`planner.mcts.select`.
+Selection (the K descents, vectorised level by level) lives in :mod:`planner.mcts.select`; the settings
+(:class:`SearchConfig`, re-exported here) in :mod:`planner.mcts.config`.
 """
 
 from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
 from planner.braking import BrakingCheck
-from planner.cost import SEFS, AgentDiscs, CostWeights, RewardScale
+from planner.cost import AgentDiscs, CostWeights, RewardScale
 from planner.kinematics import unicycle_step
 from planner.gap_cost import GapCost
 from planner.junction_gap import JunctionGap
-from planner.map_cost import MapWeights, RoadCost
+from planner.map_cost import RoadCost
+from planner.mcts.config import SearchConfig  # the search's settings (also imported from here)
 from planner.mcts.prior import GoalPrior
 from planner.mcts.reuse import inheritance, replay
 from planner.mcts.scoring import score_nodes, scoring_terms
@@ -38,115 +40,6 @@ from planner.mcts.select import select_batch
 from planner.mcts.tree import Tree
 from planner.route_cost import RouteCost
 from planner.types import ActionSet, Observation, Predictor, RobotSpec
-
-DEFAULT_C = math.sqrt(2.0) / 2.0
-ENGINES = ("numba", "numpy")
-
-
-@dataclass(frozen=True)
-class SearchConfig:
-    k: int = 40
-    """Nodes selected and expanded per iteration (one batched predictor call)."""
-    c: float = DEFAULT_C
-    max_depth: int = 20
-    budget_ms: float | None = 300.0
-    """Wall-clock budget per decision (including encoding); ignored when ``iterations`` is set."""
-    iterations: int | None = None
-    """Fixed number of iterations (deterministic given the seed)."""
-    max_nodes: int = 60_000
-    """Tree capacity under a wall-clock budget (the search stops early when full)."""
-    sef: str = "sef1"
-    weights: CostWeights = field(default_factory=CostWeights)
-    normalise: bool = True
-    """Min-max normalise the children's mean values per parent in V (sharpens small differences)."""
-    virtual_loss: bool = True
-    """Temporary visits also dilute w/n (a virtual reward of 0); False: only the exploration term."""
-    widen: tuple[float, float] | None = (1.0, 0.5)
-    """Progressive widening (a, b): a node with n visits gets at most ceil(a * n^b) children; None: plain UCT."""
-    goal_norm: bool = True
-    """Divide the goal weight by max(2 |R0 - G|, 1) so the goal term is ~1 per metre of progress."""
-    prior: bool = True
-    """Expand a node's untried actions goal-directed first (:mod:`planner.mcts.prior`); False: at random
-    (the paper)."""
-    ics: bool = True
-    """Scale down the reward of nodes from which the robot cannot brake without driving into a predicted
-    agent (:mod:`planner.braking`, agents continued at their predicted velocity): by ``UNSAFE_SCALE``
-    and by how deep the violation is."""
-    ics_terminal: bool = False
-    """Also stop expanding such nodes (False: their subtrees may still find a way out by steering)."""
-    braking: BrakingCheck | None = None
-    """The braking test's margins (None: defaults, with the action set's strongest deceleration)."""
-    choose_share: float | None = 0.2
-    """How a decision picks the root's child: None, the most visited (UCT, the paper); a share, the best
-    mean value among children with at least that share of the most visited one's visits
-    (:meth:`Tree.best_child`)."""
-    ttc_weight: float = 2.0
-    """With ``ics``: add ``ttc_weight * (1 - ttc / horizon)`` to a node's cost, ttc the time to collision
-    driving on at its speed and heading (:meth:`BrakingCheck.time_to_collision`); in the goal term's units
-    (about metres of progress with ``goal_norm``). 0: off."""
-
-    reuse: bool = False
-    """Keep the subtree under the action taken for the next decision (:mod:`planner.mcts.reuse`: its
-    structure is replayed under the new observation, predictions and rewards redone)."""
-    reuse_share: float = 0.5
-    """With ``reuse``: at most this share of the decision's node budget is inherited."""
-    reuse_charge: str = "nodes"
-    """With ``reuse`` and a fixed ``iterations`` budget, what the replay costs in iterations: "nodes",
-    ceil(nodes / K) (as many predicted nodes as a fresh search, more predictor calls); "calls", the larger
-    of that and its predictor calls (no more calls, fewer nodes: it lost, docs/search_speed.md)."""
-    engine: str = "numba"
-    """How the tree's work runs: "numba" (compiled kernels, :mod:`planner.mcts.engine`) or "numpy" (the
-    vectorised reference). Both grow the same tree for the same seed."""
-    use_map: bool = True
-    """Use the observation's drivable map (planner/map_cost.py) when it has one; False: the paper's cost."""
-    map_weights: MapWeights = field(default_factory=MapWeights)
-    gap_weight: float = 0.0
-    """Gap acceptance (:mod:`planner.gap_cost`): cost of a node whose robot is within ``gap_reach`` of a
-    crossing vehicle's predicted position up to ``gap_s`` before or after the node's time; 0: off."""
-    gap_s: float = 1.5
-    gap_reach: float = 3.5
-    route_weight: float = 0.0
-    """With a directed map (and ``use_map``): cost per metre the robot is further than ``route_deadband``
-    from the centre line of its lanes to the goal (:mod:`planner.route_cost`); 0: off."""
-    route_deadband: float = 0.5
-    junction_stop_weight: float = 0.0
-    """With a directed map: cost of a node standing or creeping (below ``junction_v_min``) on the junction
-    lane of its route (:mod:`planner.route_cost`, "keeping the junction clear"); 0: off."""
-    junction_v_min: float = 3.0
-    junction_gap_weight: float = 0.0
-    """With a directed map: cost per metre a node could no longer stop before its route's junction while a
-    crossing vehicle's predicted window blocks its way through (:mod:`planner.junction_gap`); 0: off."""
-    junction_gap_s: float = 0.5
-    junction_decel: float = 3.0
-    junction_escape: bool = False
-    """With a directed map: a node in its route's junction that may drive through it clear of every
-    crossing vehicle's window is spared the braking test (:meth:`planner.junction_gap.JunctionGap.escapes`)."""
-
-    def __post_init__(self):
-        if self.reuse_charge not in ("calls", "nodes"):
-            raise ValueError(f"reuse_charge must be 'calls' or 'nodes', got {self.reuse_charge!r}")
-        if not 0.0 < self.reuse_share <= 1.0:
-            raise ValueError(f"reuse_share must be in (0, 1], got {self.reuse_share}")
-        if self.gap_weight < 0 or self.gap_s < 0 or self.gap_reach <= 0:
-            raise ValueError("gap_weight and gap_s must be >= 0 and gap_reach > 0")
-        if self.route_weight < 0 or self.route_deadband < 0 or self.junction_stop_weight < 0:
-            raise ValueError("route_weight, route_deadband and junction_stop_weight must be >= 0")
-        if self.junction_gap_weight < 0 or self.junction_gap_s < 0 or not self.junction_decel > 0:
-            raise ValueError("junction_gap_weight and junction_gap_s must be >= 0 and junction_decel > 0")
-        if not self.junction_v_min > 0:
-            raise ValueError(f"junction_v_min must be > 0, got {self.junction_v_min}")
-        if self.engine not in ENGINES:
-            raise ValueError(f"unknown engine {self.engine!r}; valid: {', '.join(ENGINES)}")
-        if self.sef not in SEFS:
-            raise ValueError(f"unknown sef {self.sef!r}; valid: {', '.join(SEFS)}")
-        if self.k < 1:
-            raise ValueError(f"k must be >= 1, got {self.k}")
-        if self.max_depth < 1:
-            raise ValueError(f"max_depth must be >= 1, got {self.max_depth}")
-        if self.iterations is None and (self.budget_ms is None or self.budget_ms <= 0):
-            raise ValueError("give a positive budget_ms or a number of iterations")
-        if self.iterations is not None and self.iterations < 1:
-            raise ValueError(f"iterations must be >= 1, got {self.iterations}")
 
 
 @dataclass
