@@ -25,6 +25,29 @@ from planner.types import VEHICLE
 CROSSING_COS = float(np.cos(np.deg2rad(30.0)))
 
 
+def vehicle_paths(obs, predictor, steps: int, dt: float) -> np.ndarray:
+    """``(T + 1, N, 2)`` the agents' predicted paths of this decision: the predictor's
+    (``decision_paths``, set by its ``root``), else the observed agents at constant velocity over
+    ``steps`` steps of ``dt``."""
+    n = obs.n_agents
+    paths = getattr(predictor, "decision_paths", None)
+    if paths is None or paths.ndim != 3 or paths.shape[1] != n:
+        pos = np.nan_to_num(np.asarray(obs.agent_pos, dtype=float)).reshape(n, 2)
+        vel = np.nan_to_num(np.asarray(obs.agent_vel, dtype=float)).reshape(n, 2)
+        t = np.arange(steps + 1) * dt
+        paths = pos[None] + vel[None] * t[:, None, None]
+    return np.asarray(paths, dtype=float)
+
+
+def path_motion(paths: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
+    """``(speed (T + 1, N), unit direction (T + 1, N, 2))`` along paths ``(T + 1, N, 2)`` (the last step's
+    repeated at the end)."""
+    step = np.diff(paths, axis=0)
+    step = np.concatenate([step, step[-1:]], axis=0) if len(step) else np.zeros_like(paths)
+    speed = np.hypot(step[..., 0], step[..., 1]) / dt
+    return speed, step / np.maximum(speed * dt, 1e-12)[..., None]
+
+
 class GapCost:
     """The gap term of one decision over the vehicles' predicted paths ``(T + 1, N, 2)`` (steps 0..T)."""
 
@@ -33,10 +56,7 @@ class GapCost:
         paths = np.asarray(paths, dtype=float)
         keep = np.asarray(vehicle, dtype=bool)
         self.paths = np.ascontiguousarray(paths[:, keep])  # (T + 1, M, 2)
-        step = np.diff(self.paths, axis=0)
-        step = np.concatenate([step, step[-1:]], axis=0) if len(step) else np.zeros_like(self.paths)
-        speed = np.hypot(step[..., 0], step[..., 1]) / dt
-        self.dirs = step / np.maximum(speed * dt, 1e-12)[..., None]  # (T + 1, M, 2) unit direction
+        speed, self.dirs = path_motion(self.paths, dt)  # (T + 1, M), (T + 1, M, 2) unit direction
         self.moving = speed >= min_speed
         self.weight = float(weight)
         self.reach = float(reach)
@@ -53,13 +73,7 @@ class GapCost:
                      reach: float = 3.5) -> "GapCost":
         """The gap term of one decision over the predictor's paths (``decision_paths``, set by its
         ``root``), else the observed agents at constant velocity over ``max_depth`` steps plus the gap."""
-        n = obs.n_agents
-        paths = getattr(predictor, "decision_paths", None)
-        if paths is None or paths.shape[1] != n:
-            pos = np.nan_to_num(np.asarray(obs.agent_pos, dtype=float)).reshape(n, 2)
-            vel = np.nan_to_num(np.asarray(obs.agent_vel, dtype=float)).reshape(n, 2)
-            t = np.arange(max_depth + int(round(gap_s / dt)) + 1) * dt
-            paths = pos[None] + vel[None] * t[:, None, None]
+        paths = vehicle_paths(obs, predictor, max_depth + int(round(gap_s / dt)), dt)
         return cls.from_paths(paths, obs.agent_kind, dt, weight, gap_s, reach)
 
     def terms(self, robot: np.ndarray, depth: np.ndarray) -> np.ndarray:

@@ -40,9 +40,9 @@ import math
 
 import numpy as np
 
-from planner.gap_cost import CROSSING_COS
+from planner.gap_cost import CROSSING_COS, path_motion, vehicle_paths
 from planner.predictors.lanes import lane_graph
-from planner.route_cost import route_lanes
+from planner.route_cost import project_polyline, route_lanes
 from planner.types import VEHICLE
 
 LINE_SLACK = 1.0
@@ -55,13 +55,8 @@ HORIZON_S = 8.0
 def _project(points: np.ndarray, a: np.ndarray, d: np.ndarray, length: np.ndarray, s0: np.ndarray):
     """For points (P, 2): (arc position, distance, segment index) of the nearest point of the polyline
     of segments a + t d, t in [0, length], starting at arc positions s0."""
-    rel = points[:, None, :] - a[None]
-    t = np.clip((rel * d[None]).sum(-1), 0.0, length[None])  # (P, S)
-    off = rel - t[..., None] * d[None]
-    dist = np.hypot(off[..., 0], off[..., 1])
-    seg = np.argmin(dist, axis=1)
-    rows = np.arange(len(points))
-    return s0[seg] + t[rows, seg], dist[rows, seg], seg
+    t, dist, seg = project_polyline(points, a, d, length)
+    return s0[seg] + t, dist, seg
 
 
 def time_to_cover(dist: np.ndarray, v0: np.ndarray, accel: float, v_max: float) -> np.ndarray:
@@ -79,7 +74,7 @@ class JunctionGap:
 
     def __init__(self, route: tuple, junction: tuple[float, float], windows: np.ndarray, dt: float,
                  half_length: float, accel: float, v_max: float, decel: float, weight: float, gap_s: float,
-                 before_line: bool = True):
+                 before_line: bool = True, escape: bool = False):
         self.route = route  # (seg_a, seg_dir, seg_len, seg_s0) of the route's polyline
         self.s_in, self.s_out = junction
         self.windows = windows  # (M, 4): t_in, t_out, s_lo, s_hi of each occupying vehicle
@@ -88,20 +83,22 @@ class JunctionGap:
         self.weight, self.gap_s = float(weight), float(gap_s)
         self.before_line = bool(before_line)
         """The robot's front was before the stop line at the decision (else the cost is off)."""
-        self._last = (None, None, None)  # the last batch: its states, their place on the route and whether
-        # they may go (one batch is asked for its cost and then for its escapes)
+        self.escape = bool(escape)
+        """Driving through spares the braking test (:meth:`escapes`; ``SearchConfig.junction_escape``)."""
+        self._batch = None  # [states, arc position, distance, (depth, may go) or None] of the last batch:
+        # one batch is asked for its cost and then for its escapes
 
-    def _place(self, states: np.ndarray):
-        """(arc position, distance) on the route of K robot states (the last batch's kept)."""
-        if self._last[0] is not states:
+    def _place(self, states: np.ndarray) -> list:
+        """The last batch's entry for K robot states (placed on the route once per batch)."""
+        if self._batch is None or self._batch[0] is not states:
             s, dist, _ = _project(states[:, :2], *self.route)
-            self._last = (states, (s, dist), None)
-        return self._last[1]
+            self._batch = [states, s, dist, None]
+        return self._batch
 
     @classmethod
     def for_decision(cls, obs, predictor, spec, action_set, goal, weight: float, gap_s: float = 0.5,
                      decel: float = 3.0, reach: float = 2.5, min_speed: float = 0.5,
-                     tree_reach: float | None = None) -> "JunctionGap | None":
+                     tree_reach: float | None = None, escape: bool = False) -> "JunctionGap | None":
         """The term of this decision, or None where it does not apply: no directed map, no route, no
         junction on the route, or the robot already beyond the junction. ``tree_reach`` (m): how far along
         the route the tree's nodes can be from the robot; the nodes are then placed on that stretch of the
@@ -114,14 +111,10 @@ class JunctionGap:
         lanes = route_lanes(graph, robot, np.asarray(goal, dtype=float))
         if not lanes:
             return None
-        has_pred = np.zeros(graph.n_lanes, dtype=bool)
-        for nxt in graph.successors:
-            has_pred[list(nxt)] = True
-        idx = np.concatenate([np.arange(graph.lane_first[i], graph.lane_first[i + 1]) for i in lanes])
-        seg_lane = graph.seg_lane[idx]
+        idx = graph.segments(lanes)
         a, d, ln = graph.seg_a[idx], graph.seg_dir[idx], graph.seg_len[idx]
         s0 = np.concatenate([[0.0], np.cumsum(ln)[:-1]])
-        inner = np.array([has_pred[i] and len(graph.successors[i]) > 0 for i in seg_lane])
+        inner = graph.junction[graph.seg_lane[idx]]
         if not inner.any():
             return None
         s_in, s_out = float(s0[inner].min()), float((s0 + ln)[inner].max())
@@ -129,18 +122,9 @@ class JunctionGap:
         s_robot = _project(robot[None, :2], a, d, ln, s0)[0][0]
         if s_robot - half > s_out:
             return None  # through the junction
-        n = obs.n_agents
         vehicle = np.asarray(obs.agent_kind) == VEHICLE
-        paths = getattr(predictor, "decision_paths", None)
-        if paths is None or paths.ndim != 3 or paths.shape[1] != n:
-            pos = np.nan_to_num(np.asarray(obs.agent_pos, dtype=float)).reshape(n, 2)
-            vel = np.nan_to_num(np.asarray(obs.agent_vel, dtype=float)).reshape(n, 2)
-            t = np.arange(int(math.ceil(HORIZON_S / spec.dt)) + 1) * spec.dt
-            paths = pos[None] + vel[None] * t[:, None, None]
-        paths = np.asarray(paths, dtype=float)
-        step = np.diff(paths, axis=0)
-        step = np.concatenate([step, step[-1:]], axis=0) if len(step) else np.zeros_like(paths)
-        speed = np.hypot(step[..., 0], step[..., 1]) / spec.dt  # (T + 1, N)
+        paths = vehicle_paths(obs, predictor, int(math.ceil(HORIZON_S / spec.dt)), spec.dt)
+        speed, dirs = path_motion(paths, spec.dt)  # (T + 1, N), (T + 1, N, 2)
         keep = vehicle & (speed[0] >= min_speed)
         windows = np.zeros((0, 4))
         if keep.any():
@@ -149,8 +133,7 @@ class JunctionGap:
             t_n, m = pts.shape[:2]
             s, dist, seg = _project(pts.reshape(-1, 2), a[jz], d[jz], ln[jz], s0[jz])
             s, dist, seg = s.reshape(t_n, m), dist.reshape(t_n, m), jz[seg].reshape(t_n, m)
-            dirs = step[:, keep] / np.maximum(speed[:, keep] * spec.dt, 1e-12)[..., None]
-            along = np.abs((dirs * d[seg]).sum(-1))
+            along = np.abs((dirs[:, keep] * d[seg]).sum(-1))
             inside = (dist < reach) & (along < CROSSING_COS) & (speed[:, keep] >= min_speed)
             rows = []
             times = np.arange(t_n) * spec.dt
@@ -166,16 +149,17 @@ class JunctionGap:
             near = (s0 + ln >= s_robot - half - 10.0) & (s0 <= s_robot + tree_reach + half + 10.0)
             route = (a[near], d[near], ln[near], s0[near])
         return cls(route, (s_in, s_out), windows, spec.dt, half, accel, spec.v_max, decel, weight, gap_s,
-                   before_line=s_robot + half <= s_in + LINE_SLACK)
+                   before_line=s_robot + half <= s_in + LINE_SLACK, escape=escape)
 
     def may_go(self, states: np.ndarray, depth: np.ndarray) -> np.ndarray:
         """(K,) whether each node can drive through without meeting a vehicle's window (module doc)."""
         k = len(states)
         if len(self.windows) == 0 or k == 0:
             return np.ones(k, dtype=bool)
-        s, _ = self._place(states)
-        if self._last[2] is not None and self._last[2][0] is depth:
-            return self._last[2][1]
+        batch = self._place(states)
+        if batch[3] is not None and batch[3][0] is depth:
+            return batch[3][1]
+        s = batch[1]
         t0 = np.asarray(depth, dtype=float) * self.dt
         v = states[:, 3]
         t_in, t_out, s_lo, s_hi = self.windows.T
@@ -185,9 +169,8 @@ class JunctionGap:
         m = len(s_lo)
         enter, leave = times[:, :m], times[:, m:]
         clash = (enter < t_out[None] + self.gap_s) & (leave > t_in[None] - self.gap_s)
-        go = ~clash.any(axis=1)
-        self._last = (self._last[0], self._last[1], (depth, go))
-        return go
+        batch[3] = (depth, ~clash.any(axis=1))
+        return batch[3][1]
 
     def terms(self, states: np.ndarray, depth: np.ndarray) -> np.ndarray:
         """(K,) cost of K robot states ``(K, 4)`` at tree depths ``depth`` (K,)."""
@@ -199,16 +182,18 @@ class JunctionGap:
         blocked = ~self.may_go(states, depth)
         if not blocked.any():
             return out
-        s = self._place(states)[0][blocked]
+        s = self._place(states)[1][blocked]
         to_line = self.s_in - (s + self.half)
         v = states[blocked, 3]
         out[blocked] = self.weight * np.maximum(v * v / (2.0 * self.decel) - to_line, 0.0)
         return out
 
-    def escapes(self, states: np.ndarray, depth: np.ndarray) -> np.ndarray:
+    def escapes(self, states: np.ndarray, depth: np.ndarray) -> np.ndarray | None:
         """(K,) nodes spared the braking test: on the route in the junction (front past the stop line, rear
-        not past its end), and free to go."""
+        not past its end), and free to go; None when driving through is off."""
+        if not self.escape:
+            return None
         states = np.asarray(states, dtype=float)
-        s, dist = self._place(states)
+        _, s, dist, _ = self._place(states)
         on_route = (s + self.half > self.s_in) & (s - self.half <= self.s_out) & (dist < 2.0)
         return on_route & self.may_go(states, depth)

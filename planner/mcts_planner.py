@@ -87,8 +87,8 @@ class MCTSPlanner:
     def junction_escape(self):
         """The last decision's :class:`planner.junction_gap.JunctionGap` when ``junction_escape`` is on (the
         safety filter spares the same actions the search did), else None."""
-        run = getattr(self._search, "_run", None)
-        return run.junction if self.config.junction_escape and run is not None else None
+        junction = getattr(getattr(self._search, "_run", None), "junction", None)
+        return junction if junction is not None and junction.escape else None
 
     def plan(self, obs: Observation) -> Action:
         if self._context is None:  # planning without reset: defaults from the observation

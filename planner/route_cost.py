@@ -32,12 +32,21 @@ GOAL_LANE_TOL = 1.5
 """The goal's lanes: those whose centre line passes within this distance (m) of the goal."""
 
 
-def _point_polyline(points: np.ndarray, a: np.ndarray, d: np.ndarray, length: np.ndarray) -> np.ndarray:
-    """(K,) distance from each point (K, 2) to the polyline of segments a + t d, t in [0, length]."""
+def project_polyline(points: np.ndarray, a: np.ndarray, d: np.ndarray, length: np.ndarray):
+    """The nearest point of the polyline of segments a + t d, t in [0, length], to each point (K, 2):
+    ``(t along its segment (K,), distance (K,), segment index (K,))``."""
     rel = points[:, None, :] - a[None]
     t = np.clip((rel * d[None]).sum(-1), 0.0, length[None])
     foot = a[None] + t[..., None] * d[None]
-    return np.hypot(*(points[:, None, :] - foot).transpose(2, 0, 1)).min(axis=1)
+    dist = np.hypot(*(points[:, None, :] - foot).transpose(2, 0, 1))
+    seg = np.argmin(dist, axis=1)
+    rows = np.arange(len(points))
+    return t[rows, seg], dist[rows, seg], seg
+
+
+def _point_polyline(points: np.ndarray, a: np.ndarray, d: np.ndarray, length: np.ndarray) -> np.ndarray:
+    """(K,) distance from each point (K, 2) to the polyline of segments a + t d, t in [0, length]."""
+    return project_polyline(points, a, d, length)[1]
 
 
 def route_lanes(graph, robot: np.ndarray, goal: np.ndarray) -> list[int] | None:
@@ -103,14 +112,11 @@ class RouteCost:
         graph = lane_graph(drivable)
         self.lanes = route_lanes(graph, np.asarray(robot, float), np.asarray(goal, float))
         if self.lanes:
-            idx = np.concatenate([np.arange(graph.lane_first[i], graph.lane_first[i + 1]) for i in self.lanes])
+            idx = graph.segments(self.lanes)
             self._segs = (graph.seg_a[idx], graph.seg_dir[idx], graph.seg_len[idx])
-            has_pred = np.zeros(graph.n_lanes, dtype=bool)
-            for nxt in graph.successors:
-                has_pred[list(nxt)] = True
-            inner = [i for i in self.lanes if has_pred[i] and graph.successors[i]]
+            inner = [i for i in self.lanes if graph.junction[i]]
             if inner and self.stop_weight > 0.0:
-                idx = np.concatenate([np.arange(graph.lane_first[i], graph.lane_first[i + 1]) for i in inner])
+                idx = graph.segments(inner)
                 self._box = (graph.seg_a[idx], graph.seg_dir[idx], graph.seg_len[idx],
                              float(graph.width[inner].max()) / 2.0)
 

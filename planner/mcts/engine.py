@@ -148,7 +148,7 @@ class CompiledEngine:
             map_cost = _C(map_cost[:len(ids)] + extra, dtype=f64)
         roll = run.rollout(depth) if run.rollout is not None else None
         roll = self._no_roll if roll is None else _C(roll, dtype=f64)
-        escape = escapes(run, nxt, depth, self.mcts.config.junction_escape)
+        escape = escapes(run, nxt, depth)
         escape = self._no_map_block if escape is None else _C(escape, dtype=np.bool_)
         m = score_kernel(
             ids, parents, nxt, _C(g.mu, dtype=f64), _C(g.sigma, dtype=f64), _C(g.rho, dtype=f64), revisit, self._goal,

@@ -66,7 +66,8 @@ def scoring_terms(obs: Observation, cfg: "SearchConfig", predictor: Predictor, s
         rollout=getattr(predictor, "rollout_velocity", None),
         junction=(JunctionGap.for_decision(obs, predictor, spec, action_set, goal, cfg.junction_gap_weight,
                                            cfg.junction_gap_s, cfg.junction_decel,
-                                           tree_reach=spec.v_max * spec.dt * cfg.max_depth)
+                                           tree_reach=spec.v_max * spec.dt * cfg.max_depth,
+                                           escape=cfg.junction_escape)
                   if (cfg.junction_gap_weight > 0 or cfg.junction_escape) and cfg.use_map else None),
     )
 
@@ -85,11 +86,9 @@ def extra_cost(run: "_Run", nxt: np.ndarray, depth: np.ndarray):
     return out
 
 
-def escapes(run: "_Run", nxt: np.ndarray, depth: np.ndarray, on: bool):
+def escapes(run: "_Run", nxt: np.ndarray, depth: np.ndarray):
     """(K,) the new nodes spared the braking test (driving through the junction), None when none can be."""
-    if not on or run.junction is None:
-        return None
-    return run.junction.escapes(nxt, depth)
+    return None if run.junction is None else run.junction.escapes(nxt, depth)
 
 
 def score_nodes(run: "_Run", cfg: "SearchConfig", spec: RobotSpec, ids: np.ndarray, parents: np.ndarray,
@@ -127,7 +126,7 @@ def score_nodes(run: "_Run", cfg: "SearchConfig", spec: RobotSpec, ids: np.ndarr
     if run.braking is not None:
         fault = run.braking.fault_gap(nxt, g.mu, roll, run.discs, spec, run.kind)
         unsafe = fault < 0.0
-        spared = escapes(run, nxt, depth, cfg.junction_escape)  # driving through the junction instead
+        spared = escapes(run, nxt, depth)  # driving through the junction instead
         if spared is not None:
             unsafe &= ~spared
         # graded, not 0: when every state is unsafe (weak brakes, an agent close) the search must

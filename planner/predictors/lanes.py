@@ -91,6 +91,15 @@ class LaneGraph:
             self.successor[i] = best
             nexts.append(tuple(joined))
         self.successors = tuple(nexts)
+        has_pred = np.zeros(self.n_lanes, dtype=bool)
+        for joined in nexts:
+            has_pred[list(joined)] = True
+        self.junction = has_pred & np.array([len(j) > 0 for j in nexts], dtype=bool)
+        """Per lane: a junction's internal lane (it has predecessors and successors)."""
+
+    def segments(self, lanes) -> np.ndarray:
+        """Indices of the centre-line segments of ``lanes``, in their order."""
+        return np.concatenate([np.arange(self.lane_first[i], self.lane_first[i + 1]) for i in lanes])
 
     def centre(self, lane: int) -> np.ndarray:
         """``(M, 2)`` the centre line of ``lane``."""

@@ -6,6 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from planner.drivable import DrivableMap, Lane
 from planner.types import PEDESTRIAN, Gaussians, Observation, RobotSpec
 
 H = 8
@@ -75,3 +76,14 @@ class StaticPredictor:
         k, n = states.pos.shape[:2]
         g = Gaussians(states.pos.copy(), np.full((k, n, 2), self.sigma), np.zeros((k, n)))
         return StaticState(states.pos.copy(), states.steps + 1), g
+
+
+def junction_map() -> DrivableMap:
+    """An eastbound road through a junction (approach -> junction lane x 0..12 -> exit) that a northbound
+    road crosses at x = 6 (planner/junction_gap.py)."""
+    return DrivableMap.from_shapes([
+        Lane(np.array([[-40.0, 0.0], [0.0, 0.0]]), 4.0, lane_id="approach"),
+        Lane(np.array([[0.0, 0.0], [12.0, 0.0]]), 4.0, lane_id="junction"),
+        Lane(np.array([[12.0, 0.0], [60.0, 0.0]]), 4.0, lane_id="exit"),
+        Lane(np.array([[6.0, -40.0], [6.0, 40.0]]), 4.0, lane_id="cross"),
+    ], resolution=0.25)

@@ -4,22 +4,17 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
-from mcts_testkit import make_obs
+from mcts_testkit import junction_map, make_obs
 
 from planner.drivable import DrivableMap, Lane
 from planner.junction_gap import JunctionGap, time_to_cover
+from planner.mcts.search import MCTS, SearchConfig
 from planner.predictors.constant_velocity import ConstantVelocityPredictor
 from planner.types import VEHICLE, ActionSet, RobotSpec
 
 CAR = RobotSpec(length=5.0, width=2.0, v_max=10.0, dt=0.2)
 ACTIONS = ActionSet(accels=(-1.0, 0.0, 1.0), yaws=(0.0,))
-# eastbound approach -> junction lane (x 0..12) -> exit; a northbound road crosses the junction at x = 6
-JUNCTION = DrivableMap.from_shapes([
-    Lane(np.array([[-40.0, 0.0], [0.0, 0.0]]), 4.0, lane_id="approach"),
-    Lane(np.array([[0.0, 0.0], [12.0, 0.0]]), 4.0, lane_id="junction"),
-    Lane(np.array([[12.0, 0.0], [60.0, 0.0]]), 4.0, lane_id="exit"),
-    Lane(np.array([[6.0, -40.0], [6.0, 40.0]]), 4.0, lane_id="cross"),
-], resolution=0.25)
+JUNCTION = junction_map()
 GOAL = (40.0, 0.0)
 
 
@@ -32,7 +27,7 @@ def scene(robot, cars):
 
 
 def term(obs, weight=2.0):
-    return JunctionGap.for_decision(obs, ConstantVelocityPredictor(), CAR, ACTIONS, GOAL, weight)
+    return JunctionGap.for_decision(obs, ConstantVelocityPredictor(), CAR, ACTIONS, GOAL, weight, escape=True)
 
 
 def test_time_to_cover_speeds_up_then_cruises():
@@ -95,10 +90,6 @@ def test_no_term_without_a_directed_route_or_past_the_junction():
 def test_the_escape_spares_nodes_that_drive_through(engine):
     """Inside the junction with a car coming: without the escape the braking test marks the fast nodes
     unsafe (their rewards scaled down); with it the nodes that clear the crossing keep their reward."""
-    from mcts_testkit import StaticPredictor  # noqa: F401  (the kit's import path)
-
-    from planner.mcts.search import MCTS, SearchConfig
-
     obs = scene((2.0, 0.0, 0.0, 7.0), [(6.0, -16.0, 0.0, 8.0)])
     trees = []
     for escape in (False, True):

@@ -5,7 +5,7 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
-from mcts_testkit import make_obs
+from mcts_testkit import junction_map, make_obs
 
 from planner.cost import CostWeights
 from planner.drivable import DrivableMap, Lane
@@ -74,10 +74,7 @@ def traffic(spec):
     return replace(obs, agent_kind=kind, agent_size=size, agent_heading=heading)
 
 
-JUNCTION = DrivableMap.from_shapes([Lane(np.array([[-40.0, 0.0], [0.0, 0.0]]), 4.0),
-                                    Lane(np.array([[0.0, 0.0], [12.0, 0.0]]), 4.0),
-                                    Lane(np.array([[12.0, 0.0], [60.0, 0.0]]), 4.0),
-                                    Lane(np.array([[6.0, -40.0], [6.0, 40.0]]), 4.0)], resolution=0.25)
+JUNCTION = junction_map()
 
 
 def junction(x0):
