@@ -42,7 +42,7 @@ import numpy as np
 
 from planner.gap_cost import CROSSING_COS, path_motion, vehicle_paths
 from planner.predictors.lanes import lane_graph
-from planner.route_cost import project_polyline, route_lanes
+from planner.route_cost import route_lanes
 from planner.types import VEHICLE
 
 LINE_SLACK = 1.0
@@ -54,9 +54,16 @@ HORIZON_S = 8.0
 
 def _project(points: np.ndarray, a: np.ndarray, d: np.ndarray, length: np.ndarray, s0: np.ndarray):
     """For points (P, 2): (arc position, distance, segment index) of the nearest point of the polyline
-    of segments a + t d, t in [0, length], starting at arc positions s0."""
-    t, dist, seg = project_polyline(points, a, d, length)
-    return s0[seg] + t, dist, seg
+    of segments a + t d, t in [0, length], starting at arc positions s0. (The route term's
+    ``route_cost._point_polyline`` is the same projection rounded in another order; sharing one changed
+    an intersection episode, so each term keeps its own.)"""
+    rel = points[:, None, :] - a[None]
+    t = np.clip((rel * d[None]).sum(-1), 0.0, length[None])  # (P, S)
+    off = rel - t[..., None] * d[None]
+    dist = np.hypot(off[..., 0], off[..., 1])
+    seg = np.argmin(dist, axis=1)
+    rows = np.arange(len(points))
+    return s0[seg] + t[rows, seg], dist[rows, seg], seg
 
 
 def time_to_cover(dist: np.ndarray, v0: np.ndarray, accel: float, v_max: float) -> np.ndarray:

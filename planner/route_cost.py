@@ -32,21 +32,12 @@ GOAL_LANE_TOL = 1.5
 """The goal's lanes: those whose centre line passes within this distance (m) of the goal."""
 
 
-def project_polyline(points: np.ndarray, a: np.ndarray, d: np.ndarray, length: np.ndarray):
-    """The nearest point of the polyline of segments a + t d, t in [0, length], to each point (K, 2):
-    ``(t along its segment (K,), distance (K,), segment index (K,))``."""
+def _point_polyline(points: np.ndarray, a: np.ndarray, d: np.ndarray, length: np.ndarray) -> np.ndarray:
+    """(K,) distance from each point (K, 2) to the polyline of segments a + t d, t in [0, length]."""
     rel = points[:, None, :] - a[None]
     t = np.clip((rel * d[None]).sum(-1), 0.0, length[None])
     foot = a[None] + t[..., None] * d[None]
-    dist = np.hypot(*(points[:, None, :] - foot).transpose(2, 0, 1))
-    seg = np.argmin(dist, axis=1)
-    rows = np.arange(len(points))
-    return t[rows, seg], dist[rows, seg], seg
-
-
-def _point_polyline(points: np.ndarray, a: np.ndarray, d: np.ndarray, length: np.ndarray) -> np.ndarray:
-    """(K,) distance from each point (K, 2) to the polyline of segments a + t d, t in [0, length]."""
-    return project_polyline(points, a, d, length)[1]
+    return np.hypot(*(points[:, None, :] - foot).transpose(2, 0, 1)).min(axis=1)
 
 
 def route_lanes(graph, robot: np.ndarray, goal: np.ndarray) -> list[int] | None:
