@@ -44,7 +44,7 @@ ALIASES = {"idm": "sumo-driver"}
 
 
 def options_for(name: str, seed: int, args, spec) -> dict:
-    from sumo_crowd.planners import uses_checkpoint, with_default_checkpoint
+    from sumo_crowd.planners import scenario_planner_options, uses_checkpoint
 
     real = ALIASES.get(name, name)
     options = {"seed": seed}
@@ -52,11 +52,9 @@ def options_for(name: str, seed: int, args, spec) -> dict:
         options["use_map"] = False
     if real.startswith("mcts"):
         options.update({"iterations": args.iterations} if args.iterations else {"budget_ms": args.budget_ms})
-    if uses_checkpoint(real):
-        if args.rnn_checkpoint:
-            options["checkpoint"] = args.rnn_checkpoint
-        options = with_default_checkpoint(real, spec, options)
-    return options
+    if uses_checkpoint(real) and args.rnn_checkpoint:
+        options["checkpoint"] = args.rnn_checkpoint
+    return scenario_planner_options(real, spec, options)  # the scenario's model and traffic options
 
 
 def make(name: str, seed: int, args, spec):

@@ -215,15 +215,14 @@ def run_episode(
     (default: ``make_simulator(backend, gui)``). ``max_steps``: optional cap on control steps
     (ends as ``timeout``), e.g. to stop a robot-absent baseline where its paired run ended.
     """
-    from sumo_crowd.planners import make_planner, with_default_checkpoint, with_scenario_options
+    from sumo_crowd.planners import make_planner, scenario_planner_options
 
     wall0 = time.perf_counter()
     spec = _resolve_spec(spec)
     options = dict(planner_options or {})
     options.setdefault("seed", seed)
     if isinstance(planner_name, str):
-        options = with_default_checkpoint(planner_name, spec, options)  # e.g. highway-env's own model
-        options = with_scenario_options(planner_name, spec, options)  # e.g. the intersection's manners
+        options = scenario_planner_options(planner_name, spec, options)  # e.g. highway-env's own model
         planner = make_planner(planner_name, **options)
         name = planner_name
     else:

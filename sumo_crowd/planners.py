@@ -188,13 +188,21 @@ def with_scenario_options(name: str, spec, options: dict | None) -> dict:
     ``lanes=True`` (the cars predicted along their lanes)."""
     out = dict(options or {})
     extra = getattr(spec, "traffic_options", None) or {}
-    if not extra or name not in PRESET_PLANNERS or out.get("preset", "default") == "paper":
+    if not extra or name not in PRESET_PLANNERS or out.get("preset", "default") == "paper" \
+            or out.get("use_map", True) is False:  # the manners read the map: none for a planner told to ignore it
         return out
     for key, value in extra.items():
         out.setdefault(key, value)
     if name == "mcts-cv" and "predictor" not in out:
         out.setdefault("lanes", True)
     return out
+
+
+def scenario_planner_options(name: str, spec, options: dict | None) -> dict:
+    """What a planner called ``name`` gets on the scenario ``spec``: ``options`` plus the scenario's
+    default model (:func:`with_default_checkpoint`) and traffic options (:func:`with_scenario_options`).
+    Every place that builds a planner by name for a scenario goes through here."""
+    return with_scenario_options(name, spec, with_default_checkpoint(name, spec, options))
 
 
 def make_planner(name: str, **options):

@@ -245,3 +245,22 @@ def test_the_intersection_gives_mcts_planners_its_traffic_options():
     assert with_scenario_options("mcts-cv", spec, {"preset": "paper"}) == {"preset": "paper"}
     assert with_scenario_options("potential-field", spec, {}) == {}
     assert with_scenario_options("mcts-cv", make_highway_scenario("highway-v0"), {}) == {}
+    assert with_scenario_options("mcts-cv", spec, {"use_map": False}) == {"use_map": False}  # the paper's cost
+
+
+def test_a_planner_built_outside_the_episode_loop_gets_the_scenarios_options_too():
+    """benchmarks/highway_compare.py builds its planners itself: through the same resolution as run_episode."""
+    import argparse
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[2] / "benchmarks" / "highway_compare.py"
+    module_spec = importlib.util.spec_from_file_location("highway_compare", path)
+    bench = importlib.util.module_from_spec(module_spec)
+    module_spec.loader.exec_module(bench)
+    spec = make_highway_scenario("intersection-v0")
+    args = argparse.Namespace(no_map=False, iterations=5, budget_ms=None, rnn_checkpoint=None)
+    opts = bench.options_for("mcts-cv", 0, args, spec)
+    assert opts["junction_escape"] is True and opts["lanes"] is True and opts["iterations"] == 5
+    assert "checkpoint" in bench.options_for("mcts-rnn", 0, args, spec)
+    assert "lanes" not in bench.options_for("mcts-cv", 0, argparse.Namespace(**{**vars(args), "no_map": True}), spec)
