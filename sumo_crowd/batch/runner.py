@@ -68,12 +68,19 @@ def check_out_dir(res: ResultsDir, config: BatchConfig, resume: bool) -> dict | 
 
 
 def _grows(old_config: dict, config: BatchConfig) -> bool:
-    """Whether ``config`` is ``old_config`` with more episodes per (scenario, planner): resuming it runs
-    only the new seeds, since the first n episode seeds are the same for any count."""
+    """Whether ``config`` is ``old_config`` grown: at least as many episodes per (scenario, planner) and
+    the old planners and scenarios among its own, everything else the same. Resuming it runs only the new
+    (scenario, planner, seed) episodes: the first n episode seeds are the same for any count, and the
+    robot-absent run of a (scenario, seed) is shared by every planner."""
     new = config.identity()
-    rest = {k for k in set(old_config) | set(new) if k != "episodes"}
-    return (all(old_config.get(k) == new.get(k) for k in rest)
-            and isinstance(old_config.get("episodes"), int) and config.episodes > old_config["episodes"])
+    grown = {"episodes", "planners", "scenarios"}
+    rest = {k for k in set(old_config) | set(new) if k not in grown}
+    if not all(old_config.get(k) == new.get(k) for k in rest):
+        return False
+    old_n = old_config.get("episodes")
+    if not isinstance(old_n, int) or isinstance(old_n, bool) or config.episodes < old_n:
+        return False
+    return all(set(old_config.get(k) or ()) <= set(new[k]) for k in ("planners", "scenarios"))
 
 
 def run_batch(config: BatchConfig, specs: dict[str, Any], out: str | Path, *, workers: int = 1,

@@ -37,8 +37,8 @@ def add_batch_arguments(p: argparse.ArgumentParser, *, require_out: bool = True)
     p.add_argument("--executor", choices=("local", "dask"), default="local",
                    help="local worker processes (default) or Dask distributed")
     p.add_argument("--scheduler", help="Dask scheduler address tcp://host:port (default: a LocalCluster on 127.0.0.1)")
-    p.add_argument("--resume", action="store_true", help="continue the batch in --out (finished episodes are kept); with a larger --episodes, grow it "
-                   "(the first seeds are the same for any count)")
+    p.add_argument("--resume", action="store_true", help="continue the batch in --out (finished episodes are kept); with a larger --episodes "
+                   "or more --planners / --scenarios, grow it (the first seeds are the same for any count)")
     p.add_argument("--retry-errors", action="store_true", help="with --resume: run erred episodes again")
     budget = p.add_mutually_exclusive_group()
     budget.add_argument("--budget-ms", type=budget_ms_type, help="planning time budget per decision (ms, at most 60000)")

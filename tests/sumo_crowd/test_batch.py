@@ -185,6 +185,26 @@ def test_resume_with_more_episodes_grows_the_batch_and_keeps_the_first_seeds(tmp
         _run(small, out, resume=True)
 
 
+def test_resume_with_more_planners_and_scenarios_runs_only_the_new_episodes(tmp_path):
+    out = tmp_path / "out"
+    small = BatchConfig(("a",), ("p1",), 2, seed=3)
+    _run(small, out, workers=1)
+    res = ResultsDir(out)
+    kept = {t: res.row_path(t).read_bytes() for t in plan_tasks(small)}
+    big = BatchConfig(("a", "b"), ("p1", "p2"), 2, seed=3)
+    r = _run(big, out, resume=True)
+    assert r.skipped == len(kept) and r.ran == len(plan_tasks(big)) - len(kept)
+    assert all(res.row_path(t).read_bytes() == b for t, b in kept.items())  # the absent runs are shared
+    ep = pd.read_parquet(out / "episodes.parquet")
+    assert sorted(set(ep.planner)) == ["p1", "p2"] and sorted(set(ep.scenario)) == ["a", "b"]
+    manifest = json.loads((out / "manifest.json").read_text())
+    assert manifest["config"]["planners"] == ["p1", "p2"] and len(manifest["runs"]) == 2
+    with pytest.raises(UserError, match="another configuration"):  # dropping a planner is another batch
+        _run(BatchConfig(("a", "b"), ("p2",), 2, seed=3), out, resume=True)
+    with pytest.raises(UserError, match="another configuration"):  # so is fewer episodes with more planners
+        _run(BatchConfig(("a", "b"), ("p1", "p2", "p3"), 1, seed=3), out, resume=True)
+
+
 def test_atomic_write_keeps_old_file_when_write_fails(tmp_path, monkeypatch):
     target = tmp_path / "rows" / "x.json"
     atomic_write_bytes(target, b"old")
