@@ -208,14 +208,25 @@ class MCTS:
                 break
             expanded += got
             iterations += 1
+        elapsed = time.perf_counter() - t0
         if cfg.iterations is None:
-            tree = self._run.tree
-            if tree.free < cfg.k:  # the tree filled up before the budget ran out: grow
-                want = 2 * tree.capacity
-            else:
-                want = int(1.25 * tree.size) + 2 * cfg.k
-            self._next_capacity = int(np.clip(want, 1 + 8 * cfg.k, max(cfg.max_nodes, 1 + 8 * cfg.k)))
-        return self.result(iterations, expanded, time.perf_counter() - t0)
+            self._next_capacity = self.next_capacity(self._run.tree, elapsed)
+        return self.result(iterations, expanded, elapsed)
+
+    def next_capacity(self, tree: Tree, elapsed_s: float) -> int:
+        """The next wall-clock decision's tree capacity, from this one's (``elapsed_s``: its time).
+
+        A tree that filled up before the budget ran out grows to what this decision's rate of nodes
+        would fill in the whole budget, 25 % spare (at least double), so one full decision is enough to
+        catch up after a slow one; otherwise the next holds 1.25x this decision's nodes, shrinking by at
+        most half per decision (a decision cut short by a preempted iteration does not starve the next)."""
+        cfg = self.config
+        if tree.free < cfg.k:
+            rate_fill = 1.25 * tree.size * (cfg.budget_ms / 1000.0) / max(elapsed_s, 1e-3)
+            want = max(2 * tree.capacity, int(rate_fill) + 2 * cfg.k)
+        else:
+            want = max(int(1.25 * tree.size) + 2 * cfg.k, tree.capacity // 2)
+        return int(np.clip(want, 1 + 8 * cfg.k, max(cfg.max_nodes, 1 + 8 * cfg.k)))
 
     def grow(self, run: "_Run", parents: np.ndarray, actions: np.ndarray) -> None:
         """Add, predict, score and back up the children (parents, actions) (untried already decremented)."""

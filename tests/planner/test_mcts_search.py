@@ -156,6 +156,21 @@ def test_depth_limit_and_tree_capacity():
     assert tree.size == 1 + res.nodes_expanded <= tree.capacity
 
 
+def test_next_capacity_catches_up_after_a_full_tree_and_shrinks_gently():
+    from planner.mcts.tree import Tree
+
+    m = mcts(k=10, budget_ms=300.0)
+    full = Tree(81, len(AS), 1, 8)
+    full.size = 81  # filled up after 30 ms of the 300 ms budget: ten times the nodes would fit
+    assert m.next_capacity(full, 0.03) >= 1.25 * 81 * 10
+    assert m.next_capacity(full, 10.0) == 2 * 81  # a slow full decision still at least doubles
+    big = Tree(4001, len(AS), 1, 8)
+    big.size = 2  # one slow (preempted, compiling) iteration: halve, not shrink to 1.25 x 2 nodes
+    assert m.next_capacity(big, 0.8) == 2000
+    big.size = 3000
+    assert m.next_capacity(big, 0.3) == int(1.25 * 3000) + 20
+
+
 def test_overlapping_nodes_are_terminal_with_zero_reward():
     obs = make_obs([(1.34, 0.0, 0, 0)], robot=(0, 0, 0, 0.2))  # gap 0.04 m: accelerating overlaps
     m = mcts(k=25, iterations=1, widen=None)
