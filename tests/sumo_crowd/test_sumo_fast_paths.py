@@ -219,3 +219,37 @@ def test_maybe_close_equals_its_definition():
         assert type(got) is bool and got == want
         hits += got
     assert 50 < hits < 350
+
+
+def _frame_arrays_numpy(xy, angle_speed, half, n_ped):
+    """The Frame's arrays by numpy's ufuncs (FrameBuilder's earlier code): the kernel's reference."""
+    heading = angle_speed[0]
+    np.subtract(270.0, heading, out=heading)
+    np.remainder(heading, 360.0, out=heading)
+    heading -= 180.0
+    np.radians(heading, out=heading)
+    vel = np.empty((len(xy), 2))
+    np.cos(heading, out=vel[:, 0])
+    np.sin(heading, out=vel[:, 1])
+    xy[n_ped:] -= half[n_ped:] * vel[n_ped:]
+    vel *= angle_speed[1][:, None]
+    return vel
+
+
+def test_frame_kernel_gives_numpys_bits():
+    from sumo_crowd.worlds.sumo.frames import frame_kernel
+
+    rng = np.random.default_rng(3)
+    for trial in range(300):
+        n = int(rng.integers(1, 30))
+        n_ped = int(rng.integers(0, n + 1))
+        xy = rng.uniform(-500.0, 500.0, (n, 2))
+        angle_speed = np.stack([rng.uniform(0.0, 360.0, n), rng.uniform(0.0, 15.0, n)])
+        angle_speed[0, : n // 2] = rng.choice([0.0, 90.0, 180.0, 270.0, 360.0, 1e-12, 359.9999999], n // 2)
+        half = rng.uniform(0.5, 3.0, (n, 1))
+        half[:n_ped] = 0.0
+        x_ref, as_ref = xy.copy(), angle_speed.copy()
+        vel_ref = _frame_arrays_numpy(x_ref, as_ref, half, n_ped)
+        vel = np.empty((n, 2))
+        frame_kernel(xy, angle_speed, half, n_ped, vel)
+        assert np.array_equal(xy, x_ref) and np.array_equal(angle_speed, as_ref) and np.array_equal(vel, vel_ref), trial

@@ -13,6 +13,7 @@ Python loop per agent, and caches the per-agent constants (ids, kind, size) unti
 from __future__ import annotations
 
 import itertools
+import math
 import operator
 
 import numpy as np
@@ -27,9 +28,10 @@ from traci.constants import (  # the same numbers in libsumo
     VAR_TIMELOSS,
 )
 
+from planner.compiled import jit
 from planner.types import PED_RADIUS, PEDESTRIAN, VEHICLE
 from sumo_crowd.worlds.sumo.robot import ROBOT_ID
-from sumo_crowd.worlds.base import Frame
+from sumo_crowd.worlds.base import Frame, fast_frame
 
 _VEHICLE_VARS = [VAR_POSITION, VAR_ANGLE, VAR_SPEED, VAR_TIMELOSS]
 _PERSON_VARS = [VAR_POSITION, VAR_ANGLE, VAR_SPEED]
@@ -131,6 +133,27 @@ class SubscriptionReader:
         return tuple(pres), vids, _from_iterable(map(_get_pos, vals)), map(_get_angle, vals), map(_get_speed, vals)
 
 
+@jit
+def frame_kernel(xy, angle_speed, half, n_ped, vel):
+    """SUMO's reads -> the Frame's arrays, in place, one pass (8 numpy calls cost ~10x more at ~15 agents).
+
+    ``angle_speed[0]``: SUMO's clockwise-from-north degrees -> heading = radians((90 - angle + 180)
+    mod 360 - 180), counter-clockwise from x in [-pi, pi); ``vel`` = speed ``angle_speed[1]`` times
+    (cos, sin) of it; vehicles' rows ``n_ped:`` of ``xy`` from front bumper to centre (``half``: (N, 1)
+    half lengths; pedestrians are where SUMO says). The same operations as numpy's ``subtract``,
+    ``remainder``, ``radians`` (times pi/180), ``cos`` and ``sin``: the same bits (tested)."""
+    for i in range(xy.shape[0]):
+        h = ((270.0 - angle_speed[0, i]) % 360.0 - 180.0) * (math.pi / 180.0)
+        angle_speed[0, i] = h
+        c, s = math.cos(h), math.sin(h)
+        if i >= n_ped:
+            xy[i, 0] -= half[i, 0] * c
+            xy[i, 1] -= half[i, 0] * s
+        v = angle_speed[1, i]
+        vel[i, 0] = c * v
+        vel[i, 1] = s * v
+
+
 class FrameBuilder:
     """Frames from reads: pedestrians, then vehicles, each in SUMO's id order."""
 
@@ -148,20 +171,9 @@ class FrameBuilder:
         n = len(ids)
         xy = np.fromiter(xy_it, float, 2 * n).reshape(n, 2)
         angle_speed = np.fromiter(_chain(angle_it, speed_it), float, 2 * n).reshape(2, n)
-        # heading = radians((90 - angle + 180) mod 360 - 180): SUMO's clockwise-from-north degrees to
-        # counter-clockwise-from-x radians in [-pi, pi), in place
-        heading = angle_speed[0]
-        np.subtract(270.0, heading, out=heading)
-        np.remainder(heading, 360.0, out=heading)
-        heading -= 180.0
-        np.radians(heading, out=heading)
-        cs = np.empty((n, 2))
-        np.cos(heading, out=cs[:, 0])
-        np.sin(heading, out=cs[:, 1])
-        if n_ped < n:  # vehicles: front bumper -> centre (pedestrians are where SUMO says)
-            xy[n_ped:] -= half[n_ped:] * cs[n_ped:]
-        cs *= angle_speed[1][:, None]  # -> velocity
-        return Frame(t, step, robot_state, ids, kind.copy(), xy, cs, heading, size.copy())
+        vel = np.empty((n, 2))
+        frame_kernel(xy, angle_speed, half, n_ped, vel)  # angle_speed[0] becomes the heading
+        return fast_frame(t, step, robot_state, ids, kind.copy(), xy, vel, angle_speed[0], size.copy())
 
     def _constants(self, ids: tuple[str, ...], n_ped: int):
         """(ids, kind, vehicles' half length (V, 1), size (N, 2), pedestrians) of an agent set."""
