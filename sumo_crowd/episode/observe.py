@@ -10,12 +10,12 @@ the steps in between read and write plain slices (no per-agent Python work, no f
 
 from __future__ import annotations
 
-import itertools
 import math
 
 import numpy as np
 
 from planner.types import DEFAULT_HISTORY, Observation, RobotSpec, fast_observation
+from sumo_crowd.episode.observe_kernels import sense_kernel
 
 
 class Observer:
@@ -55,6 +55,7 @@ class Observer:
         self._win = self._window()
         self._last_ids: tuple[str, ...] | None = None
         self._last_rows: np.ndarray = np.zeros(0, dtype=np.intp)
+        self._sel = np.zeros(0, dtype=np.int64)  # sense_kernel's output buffer
 
     # -- internals ---------------------------------------------------------------------------
     def _rows_for(self, ids: tuple[str, ...]) -> np.ndarray:
@@ -133,17 +134,13 @@ class Observer:
         near = None
         fgoal = frame.goal  # privileged agent goals, where the world knows them
         if n and math.isfinite(rx) and math.isfinite(ry):
-            r2 = self._r2
-            if n <= _SCALAR_SENSING:  # Python floats: the same operations (so the same bits), no numpy call cost
-                inside = [(x - rx) * (x - rx) + (y - ry) * (y - ry) <= r2 for x, y in pos.tolist()]
-                if not all(inside):
-                    near = np.array(inside)
-            else:
-                d = pos - robot[:2]
-                d *= d
-                near = d.sum(axis=1) <= r2
-                if np.count_nonzero(near) == n:
-                    near = None
+            sel = self._sel
+            if sel.shape[0] < n:
+                sel = self._sel = np.zeros(2 * n, dtype=np.int64)
+            m = sense_kernel(pos if pos.dtype is _F64 and pos.flags.c_contiguous else np.ascontiguousarray(pos, _F64),
+                             rx, ry, self._r2, sel)
+            if m < n:
+                near = sel[:m]
         if near is None:  # everyone sensed: the frame's arrays, copied (a planner never aliases the frame)
             agent_ids = ids
             kind, apos, vel = _copy(frame.kind, _I8), _copy(pos, _F64), _copy(frame.vel, _F64)
@@ -154,8 +151,8 @@ class Observer:
                 hist = self._buf[rows, window]
             agoal = None if fgoal is None else _copy(fgoal, _F64)
         else:
-            sel = near.nonzero()[0]
-            agent_ids = tuple(itertools.compress(ids, near.tolist()))
+            sel = near  # the sensed agents' indices, in frame order
+            agent_ids = tuple([ids[i] for i in sel.tolist()])
             kind, apos, vel = _take(frame.kind, sel, _I8), _take(pos, sel, _F64), _take(frame.vel, sel, _F64)
             heading, size = _take(frame.heading, sel, _F64), _take(frame.size, sel, _F64)
             # rows 0..n-1: rows[sel] == sel; take the rows whole, then the window (a view of the copy)
@@ -187,8 +184,6 @@ class Observer:
 
 
 _DEFAULT_SPEC = RobotSpec()
-_SCALAR_SENSING = 16
-"""Frames of at most this many agents are range-tested in Python floats (faster than numpy below about 24)."""
 _F64, _I8 = np.dtype(np.float64), np.dtype(np.int8)
 
 
