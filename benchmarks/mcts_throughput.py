@@ -26,7 +26,7 @@ Per cell (K nodes per iteration, N agents) and engine:
 
 The raw rates and the planners are measured back to back in the same cell, so the ratios are within one
 run; ``tree_speedup`` (in ``RESULT``'s ``engines``) is each cell's numpy tree time over the numba one.
-Uses H3's shipped checkpoint (``load_default(1)``), or a freshly initialised RNN of the same architecture
+Uses H3's shipped checkpoint (``load_default(1)``; ``--data``: another shipped model), or a freshly initialised RNN of the same architecture
 if there is none (said in the output). Final line: ``RESULT {json}``, with the 1-minute load average.
 """
 
@@ -48,17 +48,28 @@ from planner.types import PEDESTRIAN, ActionSet, Observation, PlannerContext, Ro
 H = 20
 
 
-def load_predictor(decoder: str = "numba"):
-    """The shipped planner model (``load_default(1)``) with the decoder step's pointwise work run by
-    ``decoder`` (``RNNPredictor.engine``: ``numba`` compiled passes, ``torch`` the issue-9 passes)."""
+WORLD_MODELS = {"orca": "orca_mixed_dt1"}
+"""``--data`` names of models shipped with a world (``sumo_crowd/models``): ``orca`` is the ORCA world's default."""
+
+
+def load_predictor(decoder: str = "numba", data: str | None = None):
+    """The shipped planner model (``load_default(1)``; ``data``: ``load_default(1, data)``, or ``orca``: the
+    ORCA world's default, ``sumo_crowd/models/orca_mixed_dt1``) with the decoder step's pointwise work run
+    by ``decoder`` (``RNNPredictor.engine``: ``numba`` compiled passes, ``torch`` the issue-9 passes)."""
     try:
         from planner.predictors.defaults import load_default
         from planner.predictors.rnn_predictor import RNNPredictor
 
-        pred = load_default(1)
+        if data in WORLD_MODELS:
+            from planner.predictors.checkpoint import load
+            from sumo_crowd.models import MODELS_DIR
+
+            model, meta = load(MODELS_DIR / WORLD_MODELS[data])
+            return RNNPredictor(model, meta=meta, engine=decoder), f"shipped checkpoint sumo_crowd/models/{WORLD_MODELS[data]}"
+        pred = load_default(1) if data is None else load_default(1, data)
         if decoder != pred.engine:
             pred = RNNPredictor(pred.model, pred.name, pred.meta, pred.precision, decoder)
-        return pred, "shipped checkpoint response_rnn_dt1"
+        return pred, "shipped checkpoint response_rnn_dt1" + ("" if data is None else f" ({data})")
     except Exception as e:  # noqa: BLE001 - any failure: fall back, and say so
         from planner.predictors.response_rnn import ModelConfig, ResponseRNN
         from planner.predictors.rnn_predictor import RNNPredictor
@@ -121,6 +132,8 @@ def main(argv=None) -> int:
     ap.add_argument("--raw-seconds", type=float, default=0.6)
     ap.add_argument("--engines", default="numba,numpy", help="tree engines to compare (SearchConfig.engine)")
     ap.add_argument("--decoders", default="numba", help="decoder step engines (RNNPredictor.engine): numba, torch")
+    ap.add_argument("--data", default=None, help="the shipped model: default the planner's (load_default(1)); "
+                    "a data set (mixed, vci_sumo, ...: load_default(1, data)) or orca (the ORCA world's default)")
     args = ap.parse_args(argv)
     torch.set_num_threads(args.threads)
     ks = [int(x) for x in args.ks.split(",")]
@@ -128,7 +141,7 @@ def main(argv=None) -> int:
     decoders = args.decoders.split(",")
     arms = [(e, d) for d in decoders for e in args.engines.split(",")]  # (tree engine, decoder engine)
     engines = args.engines.split(",")
-    preds = {d: load_predictor(d) for d in decoders}
+    preds = {d: load_predictor(d, args.data) for d in decoders}
     source = preds[decoders[0]][1]
     print(f"predictor: {source}; torch threads {torch.get_num_threads()}; budget {args.budget_ms} ms", file=sys.stderr)
     spec = RobotSpec()

@@ -98,6 +98,7 @@ class SumoPedestrians:
         self._pos: dict[str, np.ndarray] = {}  # where the model put each walker it drives (the truth)
         self._v0: dict[str, float] = {}
         self._route: dict[str, list] = {}  # pid -> [waypoints, index of the next one]
+        self._sizes: dict[str, tuple[float, float]] = {}  # vehicle id -> (length, width)
         self._plan: tuple = ((), None, None)  # (ids, positions now, at the control step's end)
         self._k = 0
         self.api: SumoPersonApi | None = None
@@ -105,6 +106,7 @@ class SumoPedestrians:
     def bind(self, api: SumoPersonApi) -> None:
         """Drive the persons of the SUMO run behind ``api`` (the world binds it at each start)."""
         self.api = api
+        self._sizes = {}
 
     # ---------------------------------------------------------------------------------------------
     def _walk(self, pid: str, xy: np.ndarray) -> list | None:
@@ -153,14 +155,18 @@ class SumoPedestrians:
         if robot is not None and not robot.arrived:
             x, y, h, v = robot.placed
             rows.append((x, y, h, v, robot.spec.robot_length, robot.spec.robot_width))
+        sizes = self._sizes
         for vid in a.vehicle_ids():
             if vid == "robot":
                 continue
             fx, fy = a.vehicle_position(vid)
             h = math.radians(90.0 - a.vehicle_angle(vid))
-            length = a.vehicle_length(vid)
+            size = sizes.get(vid)
+            if size is None:  # a vehicle's type, so its length and width, is fixed: asked once
+                size = sizes[vid] = (a.vehicle_length(vid), a.vehicle_width(vid))
+            length = size[0]
             rows.append((fx - 0.5 * length * math.cos(h), fy - 0.5 * length * math.sin(h), h,
-                         a.vehicle_speed(vid), length, a.vehicle_width(vid)))
+                         a.vehicle_speed(vid), length, size[1]))
         return np.asarray(rows, float).reshape(1, -1, 6)
 
     def plan(self, robot) -> None:
