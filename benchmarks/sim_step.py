@@ -2,6 +2,11 @@
 libsumo stepping of the same scenario, and libsumo against traci.
 
     python benchmarks/sim_step.py [--scenario mixed_traffic] [--peds 12] [--steps 250] [--warmup 10] [--repeats 5]
+        [--pedestrians striping|reactive]
+
+``--pedestrians reactive``: the loop parts (``loop``, ``traci``) run the crowd model's walkers
+(``sumo_crowd/worlds/sumo/pedestrians.py``); the raw parts stay SUMO with its own walkers, so
+``overhead_ratio`` then also counts the crowd model's step and its ``person.moveToXY`` calls.
 
 All parts run in this one process, one after the other (libsumo holds one simulation at a time; it
 is started anew for each part), on the same SUMO command line (same network, demand and seed), and
@@ -40,6 +45,8 @@ import statistics
 import sys
 import time
 
+from sumo_crowd.worlds.sumo.scenario_schema import PEDESTRIAN_CHOICES
+
 PARTS = ("raw", "raw_robot", "loop", "traci_raw", "traci")
 
 
@@ -47,6 +54,8 @@ def _spec(args):
     from sumo_crowd.worlds.sumo.scenarios import get_scenario
 
     spec = get_scenario(args.scenario).with_options(ped_count=(args.peds, args.peds), ped_depart_window_s=(0.0, 2.0))
+    if args.pedestrians:
+        spec = spec.with_options(pedestrians=args.pedestrians)
     horizon = (args.steps + args.warmup + 1) * spec.control_dt + 5
     return spec.with_options(time_limit_s=max(spec.time_limit_s, horizon))
 
@@ -156,6 +165,8 @@ def main() -> None:
     ap.add_argument("--warmup", type=int, default=10, help="control steps run before timing (not timed)")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--repeats", type=int, default=7)
+    ap.add_argument("--pedestrians", choices=PEDESTRIAN_CHOICES, default=None,
+                    help="who moves the walkers in the loop parts (default: the scenario's); the raw parts are SUMO alone")
     args = ap.parse_args()
     from tqdm import tqdm
 
@@ -178,6 +189,7 @@ def main() -> None:
     cmed = {k: statistics.median(v) for k, v in cpu.items()}
     result = {
         "scenario": args.scenario,
+        "pedestrians": _spec(args).pedestrians,
         "peds": args.peds,
         "control_steps": args.steps,
         "warmup_steps": args.warmup,
