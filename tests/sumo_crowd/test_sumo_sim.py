@@ -153,6 +153,30 @@ def test_sumo_driver_mode_reaches_the_goal():
     assert out["best"] < out["tol"]
 
 
+def test_end_of_the_robots_route_is_seen_by_both_readers_at_the_same_step():
+    # sumo driver mode: SUMO ends the robot's route past the goal; the direct reader asks SUMO's
+    # arrivals after each step, the subscription reader gets them with the step's results
+    out = _run("""
+        from sumo_crowd.worlds.sumo.simulator import SumoSimulator
+        spec = get_scenario("crosswalk")
+        res = {}
+        for direct in (True, False):
+            sim = SumoSimulator("libsumo", direct_reads=direct)
+            sim.start(spec, 4, robot_mode="sumo")
+            step = None
+            for k in range(int(spec.time_limit_s / spec.control_dt)):
+                f = sim.advance()
+                if sim.robot.arrived:
+                    step = k
+                    break
+            res[str(direct)] = {"step": step, "speed": float(f.robot[3])}
+            sim.close()
+        print(json.dumps(res))
+    """)
+    assert out["True"]["step"] is not None and out["True"] == out["False"]
+    assert out["True"]["speed"] == 0.0
+
+
 def test_libsumo_death_mid_episode_is_a_simulation_error():
     out = _run("""
         import libsumo

@@ -58,9 +58,15 @@ class DirectReader:
         self.v_pos, self.v_angle, self.v_speed = (fn("vehicle", n) for n in ("getPosition", "getAngle", "getSpeed"))
         self.v_time_loss = fn("vehicle", "getTimeLoss")
         self.sim_time = s.simulation.getTime
+        self._arrived_n, self._arrived_ids = fn("simulation", "getArrivedNumber"), fn("simulation", "getArrivedIDList")
 
     def subscribe(self) -> None:
-        self.sim.simulation.subscribe([VAR_ARRIVED_VEHICLES_IDS])  # only the robot's end of route
+        """Nothing: the robot's end of route is asked after each SUMO step (:meth:`robot_arrived`), one
+        integer in the common case, instead of a subscription SUMO fills at every step."""
+
+    def robot_arrived(self) -> bool:
+        """Whether SUMO ended the robot's route in the last SUMO step."""
+        return self._arrived_n() > 0 and ROBOT_ID in self._arrived_ids()
 
     def time(self) -> float:
         return self.sim_time()

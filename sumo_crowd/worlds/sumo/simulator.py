@@ -94,7 +94,7 @@ class SumoSimulator(Simulator):
         self._t0 = 0.0
         self._time_loss: dict[str, float] = {}
         self._demand = None
-        self._reader = self._follow = None
+        self._reader = self._follow = self._robot_arrived = None
         self._frames = FrameBuilder(self._vehicle_size)
         self._n_sub = 1
         self.crowd: SumoPedestrians | None = None
@@ -123,6 +123,7 @@ class SumoSimulator(Simulator):
             # bound once: the per-step path makes no attribute lookups it can avoid
             self._read, self._time, self._build = reader.read, reader.time, self._frames.build
             self._follow = None if isinstance(reader, DirectReader) else reader.after_substep
+            self._robot_arrived = reader.robot_arrived if isinstance(reader, DirectReader) else None
             if robot is not None:
                 robot.sim = s
                 robot.insert()
@@ -196,10 +197,13 @@ class SumoSimulator(Simulator):
         if self.crowd is not None:
             self.crowd.place()
         s.simulationStep()
-        res = s.simulation.getSubscriptionResults()
-        if self._follow is not None:
+        if self._follow is not None:  # subscriptions (traci): the arrivals come with the step's reply
+            res = s.simulation.getSubscriptionResults()
             self._follow(res, robot)
-        if robot is not None and ROBOT_ID in res.get(VAR_ARRIVED_VEHICLES_IDS, ()):
+            arrived = ROBOT_ID in res.get(VAR_ARRIVED_VEHICLES_IDS, ())
+        else:
+            arrived = self._robot_arrived()
+        if robot is not None and arrived:
             robot.lost()  # SUMO ended the robot's route (planner mode: re-inserted; sumo mode: arrived)
 
     def _frame(self) -> Frame:
