@@ -70,10 +70,13 @@ class SumoPersonApi:
 
     @classmethod
     def of(cls, sim) -> "SumoPersonApi":
-        """The calls of ``sim``: the libsumo module or a traci connection."""
+        """The calls of ``sim``: the libsumo module or a traci connection. On libsumo, ``moveToXY`` is
+        the extension's own function (the same call without the Python wrapper's frame: identical
+        trajectories, 2 % less loop time; ``benchmarks/reactive_handoff.py``)."""
         p, v = sim.person, sim.vehicle
+        move = getattr(getattr(sim, "_libsumo", None), "person_moveToXY", None) or p.moveToXY
         return cls(p.getIDList, p.getPosition, p.getAngle, p.getSpeed, p.getMaxSpeed, p.getStage, p.remove,
-                   p.moveToXY, v.getIDList, v.getPosition, v.getAngle, v.getSpeed, v.getLength, v.getWidth)
+                   move, v.getIDList, v.getPosition, v.getAngle, v.getSpeed, v.getLength, v.getWidth)
 
 
 def neighbours(pos: np.ndarray, vel: np.ndarray, k: int):
