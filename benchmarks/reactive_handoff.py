@@ -29,6 +29,12 @@ Behaviour: every candidate runs full episodes (``run_episode``, robot ``straight
 outcomes that differ, and the checks of the reactive world on its own tracks: the fastest walker step
 (m/s, limit 2.5), walker steps leaving the walkable area, new walker overlaps above 0.1 m, and contacts
 of SUMO's cars with walkers (a walker's body overlapping a car's footprint: cars must yield).
+``--calls``: instead, the CPU cost of one libsumo call per walker (us), on the walkers of a reactive
+shared_space run after 20 control steps, each call repeated 200 times at the walker's own position:
+``person.moveToXY`` as shipped, with keepRoute 2 (no route matching), a 5 m match threshold, its edge
+given, and ``person.moveTo`` (lane and offset: cheaper, but it needs the lane, which the model does not
+know, and cannot place a walker on a walking area's polygon); plus the next SUMO step's cost.
+
 ``--save FILE`` writes ``current``'s tracks (parquet) and outcomes (``FILE.json``); ``--against FILE``
 compares ``current`` with such a file (e.g. written by the code before a change), as ``before``.
 Final line: ``RESULT {json}``.
@@ -56,6 +62,8 @@ from sumo_crowd.worlds.sumo.scenarios import get_scenario, scenario_names, with_
 from sumo_crowd.worlds.sumo.simulator import SumoSimulator
 
 TOLERANCE_M = 0.1
+HOLD_SPEED = 0.01
+"""SUMO walking speed (m/s) of a held walker (0 crashes SUMO 1.28: segmentation fault in 4 of 5 scenarios)."""
 
 
 class _Tolerance(SumoPedestrians):
@@ -96,7 +104,7 @@ class _Hold(SumoPedestrians):
         held = self.__dict__.setdefault("_held", set())
         for pid in self._plan[0]:
             if pid not in held:
-                libsumo.person.setSpeed(pid, 0.0)
+                libsumo.person.setSpeed(pid, HOLD_SPEED)
                 held.add(pid)
 
 
@@ -263,6 +271,47 @@ def compare(ref: dict, runs: dict) -> dict:
             "rows_not_in_both": missing, "outcomes_changed": outcomes}
 
 
+def call_costs(repeats: int = 200) -> dict:
+    """us per call of libsumo's person placement calls (see the module doc)."""
+    import libsumo
+
+    ext = libsumo._libsumo
+    sim = SumoSimulator()
+    sim.start(spec_of("shared_space", "current"), 0)
+    try:
+        for _ in range(20):
+            sim.apply(Action(0.2, 0.0))
+            sim.advance()
+        p = libsumo.person
+        ids = p.getIDList()
+        xy = {i: p.getPosition(i) for i in ids}
+        lane = {i: (p.getLaneID(i), p.getLanePosition(i)) for i in ids}
+        angle = -1073741824.0
+        calls = {
+            "moveToXY keepRoute 3, threshold 100 (shipped)": lambda i: ext.person_moveToXY(i, "", *xy[i], angle, 3, 100.0),
+            "moveToXY keepRoute 3, threshold 5": lambda i: ext.person_moveToXY(i, "", *xy[i], angle, 3, 5.0),
+            "moveToXY keepRoute 2, threshold 5": lambda i: ext.person_moveToXY(i, "", *xy[i], angle, 2, 5.0),
+            "moveToXY keepRoute 3, edge given": lambda i: ext.person_moveToXY(i, lane[i][0].rsplit("_", 1)[0], *xy[i],
+                                                                              angle, 3, 100.0),
+            "moveTo lane, offset": lambda i: ext.person_moveTo(i, lane[i][0], lane[i][1], angle),
+            "getPosition (a cheap call)": lambda i: ext.person_getPosition(i),
+        }
+        out = {"walkers": len(ids)}
+        for label, fn in calls.items():
+            t0 = time.process_time()
+            for _ in range(repeats):
+                for i in ids:
+                    fn(i)
+            us = 1e6 * (time.process_time() - t0) / repeats / max(len(ids), 1)
+            t0 = time.process_time()
+            libsumo.simulationStep()
+            out[label] = {"us_per_call": us, "next_step_us": 1e6 * (time.process_time() - t0)}
+            print(f"{label:48s} {us:6.2f} us/call, next SUMO step {out[label]['next_step_us']:.0f} us", flush=True)
+        return out
+    finally:
+        sim.close()
+
+
 def save_runs(runs: dict, path: str) -> None:
     """Tracks of every episode (one parquet table) and their outcomes (``path + '.json'``)."""
     import pandas as pd
@@ -292,6 +341,7 @@ def main() -> None:
     ap.add_argument("--iterations", type=int, default=30)
     ap.add_argument("--repeats", type=int, default=2)
     ap.add_argument("--no-trajectories", action="store_true")
+    ap.add_argument("--calls", action="store_true", help="only the cost of one libsumo call per walker")
     ap.add_argument("--save", metavar="FILE", help="write current's tracks here (parquet; outcomes in FILE.json)")
     ap.add_argument("--against", metavar="FILE", help="compare current with tracks --save wrote")
     args = ap.parse_args()
@@ -301,6 +351,9 @@ def main() -> None:
     scenarios = [s for s in args.scenarios.split(",") if s]
     seeds = [int(s) for s in args.seeds.split(",") if s]
     print(f"load average {os.getloadavg()}", flush=True)
+    if args.calls:
+        print("RESULT " + json.dumps({"calls": call_costs(), "load_average": os.getloadavg()}))
+        return
     result = {"steps": args.steps, "seeds": seeds, "scenarios": scenarios,
               "loop": loop_costs(names, scenarios, seeds, args.steps, args.repeats)}
     print(f"load average {os.getloadavg()}", flush=True)
