@@ -2,6 +2,8 @@
 
     python benchmarks/reactive_handoff.py [--variants current,noninteracting,...] [--scenarios ...]
         [--seeds 0,1] [--steps 150] [--iterations 30] [--repeats 2] [--no-trajectories]
+        [--save FILE | --against FILE]
+    python benchmarks/reactive_handoff.py --calls
 
 Candidates (``VARIANTS``), each a way of driving SUMO's walkers from the same crowd model:
 
@@ -11,8 +13,9 @@ Candidates (``VARIANTS``), each a way of driving SUMO's walkers from the same cr
 * ``tolerance``       moveToXY only for walkers the model moved more than ``TOLERANCE_M`` since their
                       last placement (SUMO's striping model walks the others that sub-step);
 * ``once``            moveToXY at the control step's last sub-step only (SUMO walks them in between);
-* ``hold``            SUMO's walking speed of each driven walker set to 0 (``person.setSpeed``) at first
-                      sight: SUMO's striping model no longer walks it after moveToXY placed it;
+* ``hold``            SUMO's walking speed of each driven walker set to ``HOLD_SPEED`` (0.01 m/s;
+                      ``person.setSpeed``) at first sight: SUMO's striping model then hardly walks it
+                      after moveToXY placed it;
 * ``hold_once``       ``hold`` and ``once``.
 
 (``direct``, moveToXY through libsumo's extension function instead of its Python wrapper, was a candidate
