@@ -3,7 +3,9 @@
 For a node with robot position R, goal G and predicted agent Gaussians (mean X_i, covariance Sigma_i):
 
     SEF1 = w_goal * |R - G|^2 + w_social * sum_i alpha_i * U_i
-    SEF2 = w_goal * |R - G|^2 + w_social * sum_i alpha_i * U_i * (1 + |accel_i|)
+    SEF2 = w_goal * |R - G|^2 + w_social * sum_i alpha_i * U_i * (1 + w_accel |accel_i|)
+
+(w_accel: ``accel_weight`` of :func:`evaluate`, the planner option ``sef2_accel_weight``; 1, the paper's)
 
 * ``alpha_i = 1 / gap_i`` when ``gap_i <= d`` (default 2 m) else 0, with ``gap_i`` the distance between
   footprints: the robot's body vs the agent's discs (pedestrians: one disc of ``PED_RADIUS``;
@@ -135,9 +137,11 @@ def evaluate(
     weights: CostWeights = CostWeights(),
     sef: str = "sef1",
     depth: np.ndarray | None = None,
+    accel_weight: float = 1.0,
 ) -> Evaluation:
     """Cost of K nodes. robot (K, 4) after the step; prev_mu / prev_vel (K, N, 2) at the parent;
-    depth (K,) of the new nodes (needed only with ``weights.sigma_floor``)."""
+    depth (K,) of the new nodes (needed only with ``weights.sigma_floor``); ``accel_weight``: SEF2's
+    weight on the predicted acceleration (ignored by SEF1)."""
     if sef not in SEFS:
         raise ValueError(f"unknown state evaluation function {sef!r}; valid: {', '.join(SEFS)}")
     d = robot[:, :2] - np.asarray(goal)[None, :2]
@@ -157,7 +161,7 @@ def evaluate(
     term = np.where(gaps <= weights.d, u / np.maximum(gaps, weights.min_gap), 0.0)  # alpha * U
     if sef == "sef2":
         accel = np.linalg.norm(vel - prev_vel, axis=-1) / spec.dt
-        term = term * (1.0 + accel)
+        term = term * (1.0 + accel_weight * accel)
     social = weights.social * term.sum(axis=1)
     n_overlap = np.count_nonzero(gaps < 0.0, axis=1)
     cost = goal_term + social + weights.overlap * n_overlap

@@ -18,6 +18,8 @@ NODE_AGENT_ROWS_MAX = 750_000
 for the response RNN, ~1 KB of hidden state in the predictor's pool): a crowded observation gets a
 smaller tree (never below 1 + 8 k nodes), so memory stays bounded (~0.8 GB) whatever the crowd."""
 ENGINES = ("numba", "numpy")
+SEF2_ACCEL_WEIGHT_MAX = 1000.0
+"""The largest ``sef2_accel_weight`` (beyond it the goal term no longer matters near anyone)."""
 
 
 PARTS: dict[str, tuple[str, ...]] = {
@@ -25,7 +27,7 @@ PARTS: dict[str, tuple[str, ...]] = {
                "prior", "choose_share"),
     "engine": ("engine",),
     "reuse": ("reuse", "reuse_share", "reuse_charge"),
-    "evaluation": ("sef", "weights", "goal_norm"),
+    "evaluation": ("sef", "weights", "goal_norm", "sef2_accel_weight"),
     "safety": ("ics", "ics_terminal", "braking", "ttc_weight"),
     "map": ("use_map", "map_weights"),
     "gap": ("gap_weight", "gap_s", "gap_reach"),
@@ -56,6 +58,9 @@ class SearchConfig:
     full, so no budget can exhaust memory (at most ``TREE_NODES_MAX``)."""
     sef: str = "sef1"
     weights: CostWeights = field(default_factory=CostWeights)
+    sef2_accel_weight: float = 1.0
+    """SEF2's weight w on each agent's predicted acceleration: its social term is U / gap * (1 + w |a|)
+    (planner/cost.py); 1: the paper's SEF2, 0: SEF1's term. SEF1 ignores it."""
     normalise: bool = True
     """Min-max normalise the children's mean values per parent in V (sharpens small differences)."""
     virtual_loss: bool = True
@@ -142,6 +147,8 @@ class SearchConfig:
             raise ValueError(f"unknown engine {self.engine!r}; valid: {', '.join(ENGINES)}")
         if self.sef not in SEFS:
             raise ValueError(f"unknown sef {self.sef!r}; valid: {', '.join(SEFS)}")
+        if not 0.0 <= self.sef2_accel_weight <= SEF2_ACCEL_WEIGHT_MAX:
+            raise ValueError(f"sef2_accel_weight must be in [0, {SEF2_ACCEL_WEIGHT_MAX:g}], got {self.sef2_accel_weight}")
         if self.k < 1:
             raise ValueError(f"k must be >= 1, got {self.k}")
         if self.max_depth < 1:

@@ -71,7 +71,7 @@ class CompiledEngine:
         braking = run.braking
         self._params = score_params(spec, run.weights, cfg.sef, braking, cfg.ttc_weight, cfg.ics_terminal,
                                     run.scale.root_goal_cost, run.goal_tolerance, cfg.max_depth, UNSAFE_SCALE,
-                                    CROSSING_COS)
+                                    CROSSING_COS, cfg.sef2_accel_weight)
         self._scale = _C(run.scale.scale, dtype=np.float64)
         self._goal = _C(run.goal[:2], dtype=np.float64)
         horizon, samples = (braking.ttc_horizon, braking.ttc_samples) if braking is not None else (1.0, 1)

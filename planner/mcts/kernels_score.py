@@ -213,15 +213,16 @@ N_PARAMS = 28
 
 
 def score_params(spec, weights, sef, braking, ttc_weight, ics_terminal, root_cost, goal_tol, max_depth,
-                 unsafe, crossing_cos) -> np.ndarray:
-    """The scalar settings of :func:`score_kernel` (``braking`` None: no ICS test and no TTC cost)."""
+                 unsafe, crossing_cos, accel_weight=1.0) -> np.ndarray:
+    """The scalar settings of :func:`score_kernel` (``braking`` None: no ICS test and no TTC cost;
+    ``P_SEF2``: SEF2's weight on the predicted acceleration, ``accel_weight``, 0 under SEF1)."""
     p = np.zeros(N_PARAMS)
     disc = spec.shape == "disc"
     p[[P_DT, P_GOAL, P_SOCIAL, P_OVERLAP, P_D, P_MIN_GAP]] = (
         spec.dt, weights.goal, weights.social, weights.overlap, weights.d, weights.min_gap)
     if weights.sigma_floor is not None:
         p[[P_FLOOR_ON, P_FLOOR_A, P_FLOOR_B]] = (1.0, *weights.sigma_floor)
-    p[P_SEF2] = float(sef == "sef2")
+    p[P_SEF2] = float(accel_weight) if sef == "sef2" else 0.0  # 0: the factor (1 + 0 |a|) is SEF1's
     if braking is not None:
         p[[P_ICS, P_TTC_W, P_ICS_TERMINAL, P_DECEL, P_MARGIN0, P_MARGIN_RATE, P_V_FAULT, P_BRAKE_STEPS, P_HORIZON]] = (
             1.0, ttc_weight, float(ics_terminal), braking.decel, braking.margin0, braking.margin_rate,
@@ -254,7 +255,7 @@ def _social(x, y, rc, rs, mu, sigma, rho, i, vel, prev_vel, par, depth, veh, hal
             if p[P_SEF2] > 0.0:
                 ax = vel[n, 0] - prev_vel[par, n, 0]
                 ay = vel[n, 1] - prev_vel[par, n, 1]
-                term = term * (1.0 + math.sqrt(ax * ax + ay * ay) / p[P_DT])
+                term = term * (1.0 + p[P_SEF2] * (math.sqrt(ax * ax + ay * ay) / p[P_DT]))
             social += term
     return p[P_SOCIAL] * social, n_overlap
 

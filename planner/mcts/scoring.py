@@ -135,7 +135,7 @@ def score_nodes(run: _Run, cfg: SearchConfig, spec: RobotSpec, ids: np.ndarray, 
     depth = tree.depth[ids]
     ev = evaluate(
         nxt, goal, g, tree.agent_mu[parents], tree.agent_vel[parents], run.discs, spec, run.weights, cfg.sef,
-        depth,
+        depth, cfg.sef2_accel_weight,
     )
     cost, blocked = ev.cost, ev.overlap
     if run.road is not None:  # --- drivable map (planner/road/map_cost.py): off-road scores like an overlap ---

@@ -132,6 +132,8 @@ CASES = {
                                   crowd, RECT, 12),
     "k40-bare-sef2-traffic-disc": (dict(k=40, virtual_loss=False, normalise=False, prior=False, widen=None,
                                         sef="sef2"), traffic, DISC, 10),
+    "k5-no-ics-sef2-w4-traffic": (dict(k=5, ics=False, sef="sef2", sef2_accel_weight=4.0), traffic, RECT, 30),
+    "k40-sef2-w0.3-peds-rect": (dict(k=40, sef="sef2", sef2_accel_weight=0.3), crowd, RECT, 14),
     "k12-ics-terminal-no-ttc": (dict(k=12, ics_terminal=True, ttc_weight=0.0), crowd, RECT, 25),
     "k40-shallow-revisits": (dict(k=40, max_depth=2, widen=(2.0, 0.25)), crowd, RECT, 12),
     "k40-no-agents": (dict(k=40), empty, RECT, 10),
