@@ -21,6 +21,7 @@ at every control step and, by linear interpolation, at every sub-step.
 from __future__ import annotations
 
 import math
+import sys
 from dataclasses import dataclass
 from typing import Callable
 
@@ -74,7 +75,8 @@ class SumoPersonApi:
         the extension's own function (the same call without the Python wrapper's frame: identical
         trajectories, 2 % less loop time; ``benchmarks/reactive_handoff.py``)."""
         p, v = sim.person, sim.vehicle
-        move = getattr(getattr(sim, "_libsumo", None), "person_moveToXY", None) or p.moveToXY
+        lib = sys.modules.get("libsumo")
+        move = lib._libsumo.person_moveToXY if lib is not None and sim is lib else p.moveToXY
         return cls(p.getIDList, p.getPosition, p.getAngle, p.getSpeed, p.getMaxSpeed, p.getStage, p.remove,
                    move, v.getIDList, v.getPosition, v.getAngle, v.getSpeed, v.getLength, v.getWidth)
 
