@@ -18,6 +18,8 @@ NODE_AGENT_ROWS_MAX = 750_000
 for the response RNN, ~1 KB of hidden state in the predictor's pool): a crowded observation gets a
 smaller tree (never below 1 + 8 k nodes), so memory stays bounded (~0.8 GB) whatever the crowd."""
 ENGINES = ("numba", "numpy")
+SEF2_ACCEL_WEIGHT_DEFAULT = 1.0
+"""The paper's SEF2: U / gap * (1 + |a|)."""
 SEF2_ACCEL_WEIGHT_MAX = 1000.0
 """The largest ``sef2_accel_weight`` (beyond it the goal term no longer matters near anyone)."""
 
@@ -58,7 +60,7 @@ class SearchConfig:
     full, so no budget can exhaust memory (at most ``TREE_NODES_MAX``)."""
     sef: str = "sef1"
     weights: CostWeights = field(default_factory=CostWeights)
-    sef2_accel_weight: float = 1.0
+    sef2_accel_weight: float = SEF2_ACCEL_WEIGHT_DEFAULT
     """SEF2's weight w on each agent's predicted acceleration: its social term is U / gap * (1 + w |a|)
     (planner/cost.py); 1: the paper's SEF2, 0: SEF1's term. SEF1 ignores it."""
     normalise: bool = True

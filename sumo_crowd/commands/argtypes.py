@@ -73,3 +73,20 @@ def add_pedestrians_argument(p) -> None:
     p.add_argument("--pedestrians", choices=PEDESTRIAN_CHOICES, default=None,
                    help="SUMO walkers' local motion: striping (SUMO's own) or reactive (the calibrated "
                         "vehicle-aware crowd model, docs/crowd.md); default: the scenario's setting")
+
+
+def add_sef2_weight_argument(p, note: str = "") -> None:
+    """``--sef2-accel-weight W``: ``mcts-rnn-sef2``'s weight on the predicted acceleration."""
+    from planner.mcts.config import SEF2_ACCEL_WEIGHT_MAX
+
+    p.add_argument("--sef2-accel-weight", type=float_in(0, SEF2_ACCEL_WEIGHT_MAX, "--sef2-accel-weight", open_low=False),
+                   help="mcts-rnn-sef2's weight w on the predicted acceleration, U / gap * (1 + w |a|) (default 1, "
+                        "the paper's" + note + ")")
+
+
+def sef2_weight_options(weight: float | None) -> dict:
+    """The planner option of ``--sef2-accel-weight``; the paper's default is left out, so the planner
+    options (a batch's identity) of runs that never set it stay as they were."""
+    from planner.mcts.config import SEF2_ACCEL_WEIGHT_DEFAULT
+
+    return {} if weight is None or weight == SEF2_ACCEL_WEIGHT_DEFAULT else {"sef2_accel_weight": float(weight)}

@@ -8,9 +8,8 @@ import re
 import sys
 from pathlib import Path
 
-from planner.mcts.config import SEF2_ACCEL_WEIGHT_MAX
 from planner.predictors.precision import PRECISIONS
-from sumo_crowd.commands.argtypes import add_pedestrians_argument, float_in, int_in
+from sumo_crowd.commands.argtypes import add_pedestrians_argument, add_sef2_weight_argument, float_in, int_in, sef2_weight_options
 from sumo_crowd.commands.simulate import PRESET_NAMES, budget_ms_type, iterations_type, seed_type
 from sumo_crowd.errors import UserError
 from sumo_crowd.limits import EPISODE_TIMEOUT_S_MAX, EPISODES_MAX, WORKERS_MAX
@@ -64,9 +63,7 @@ def add_batch_arguments(p: argparse.ArgumentParser, *, require_out: bool = True)
     p.add_argument("--no-map", action="store_true",
                    help="the planners ignore the drivable map (the paper's cost; offroad_share is still measured); "
                         "kept on --resume")
-    p.add_argument("--sef2-accel-weight", type=float_in(0, SEF2_ACCEL_WEIGHT_MAX, "--sef2-accel-weight", open_low=False),
-                   help="mcts-rnn-sef2's weight w on the predicted acceleration, U / gap * (1 + w |a|) (default 1, the "
-                        "paper's; stored in the manifest's planner_options; kept on --resume)")
+    add_sef2_weight_argument(p, "; stored in the manifest's planner_options; kept on --resume")
     add_pedestrians_argument(p)
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
 
@@ -221,8 +218,7 @@ def config_from_args(args):
         options["use_map"] = False
     if args.sef2_accel_weight is not None:
         options.pop("sef2_accel_weight", None)
-        if args.sef2_accel_weight != 1.0:  # the default stays out of the manifest (older batches' identity)
-            options["sef2_accel_weight"] = float(args.sef2_accel_weight)
+        options.update(sef2_weight_options(args.sef2_accel_weight))
     elif old is not None and "sef2_accel_weight" in old.planner_options:
         options["sef2_accel_weight"] = old.planner_options["sef2_accel_weight"]
     if "checkpoint" not in options:

@@ -8,10 +8,9 @@ import math
 import sys
 from pathlib import Path
 
-from planner.mcts.config import SEF2_ACCEL_WEIGHT_MAX
 from planner.predictors.precision import PRECISIONS
 from planner.registry import PRESETS
-from sumo_crowd.commands.argtypes import add_pedestrians_argument, float_in, int_in
+from sumo_crowd.commands.argtypes import add_pedestrians_argument, add_sef2_weight_argument, float_in, int_in, sef2_weight_options
 from sumo_crowd.errors import UserError
 from sumo_crowd.limits import BUDGET_MS_MAX, ITERATIONS_MAX, SEED_MAX, TIME_LIMIT_S_MAX
 from sumo_crowd.worlds.sumo import SUMO_BACKENDS as BACKENDS  # the one list
@@ -60,8 +59,7 @@ def register(subparsers) -> None:
     p.add_argument("--preset", choices=PRESET_NAMES, default=None,
                    help="the MCTS planners' configuration: default (this project's safe planner) or paper "
                         "(Eiffert et al. 2020 exactly: its action set, plain UCT, no braking test or safety filter)")
-    p.add_argument("--sef2-accel-weight", type=float_in(0, SEF2_ACCEL_WEIGHT_MAX, "--sef2-accel-weight", open_low=False),
-                   help="mcts-rnn-sef2's weight w on the predicted acceleration, U / gap * (1 + w |a|) (default 1, the paper's)")
+    add_sef2_weight_argument(p)
     add_pedestrians_argument(p)
     p.add_argument("--no-robot", action="store_true", help="run the same seed without the robot (baseline)")
     p.add_argument("--no-map", action="store_true",
@@ -114,8 +112,7 @@ def planner_options(args) -> dict:
         options["precision"] = args.precision
     if args.preset not in (None, "default"):
         options["preset"] = args.preset
-    if args.sef2_accel_weight is not None and args.sef2_accel_weight != 1.0:
-        options["sef2_accel_weight"] = float(args.sef2_accel_weight)
+    options.update(sef2_weight_options(args.sef2_accel_weight))
     return options
 
 

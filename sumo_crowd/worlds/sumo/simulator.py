@@ -200,10 +200,10 @@ class SumoSimulator(Simulator):
         if self._follow is not None:  # subscriptions (traci): the arrivals come with the step's reply
             res = s.simulation.getSubscriptionResults()
             self._follow(res, robot)
-            arrived = ROBOT_ID in res.get(VAR_ARRIVED_VEHICLES_IDS, ())
-        else:
-            arrived = self._robot_arrived()
-        if robot is not None and arrived:
+            arrived = robot is not None and ROBOT_ID in res.get(VAR_ARRIVED_VEHICLES_IDS, ())
+        else:  # direct reads: asked only when there is a robot (a robot-absent run makes no call)
+            arrived = robot is not None and self._robot_arrived()
+        if arrived:
             robot.lost()  # SUMO ended the robot's route (planner mode: re-inserted; sumo mode: arrived)
 
     def _frame(self) -> Frame:
