@@ -223,6 +223,7 @@ def config_from_args(args):
         options["sef2_accel_weight"] = old.planner_options["sef2_accel_weight"]
     if "checkpoint" not in options:
         _note_default_checkpoints(specs, info, planners)
+    _note_crowd_params(specs, info)
     if args.sarl_checkpoint is not None:
         from sumo_crowd.planners import sarl_checkpoint_options
 
@@ -256,6 +257,19 @@ def _note_default_checkpoints(specs: dict, info: dict, planners) -> None:
         if default and name in info:
             info[name]["default_checkpoint"] = str(default)
             info[name]["default_checkpoint_sha256"] = checkpoint_sha256(default)
+
+
+def _note_crowd_params(specs: dict, info: dict) -> None:
+    """Record the crowd model's parameter file (path + SHA-256) in the scenario_info of every scenario
+    whose walkers are ``reactive``: a batch names the calibration its people moved by."""
+    from sumo_crowd.crowd.social_force import PARAMS_FILE
+    from sumo_crowd.fileio import file_sha256
+    from sumo_crowd.worlds.sumo.scenarios import ScenarioSpec
+
+    for name, spec in specs.items():
+        if isinstance(spec, ScenarioSpec) and spec.pedestrians == "reactive" and name in info and PARAMS_FILE.is_file():
+            info[name]["crowd_params"] = str(PARAMS_FILE)
+            info[name]["crowd_params_sha256"] = file_sha256(PARAMS_FILE)
 
 
 def main(args) -> int:

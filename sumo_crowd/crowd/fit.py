@@ -23,10 +23,10 @@ from sumo_crowd.crowd.social_force import SocialForce, SocialForceParams
 BOUNDS = {
     "tau": (0.05, 5.0), "ped_strength": (0.01, 20.0), "ped_range": (0.02, 2.0), "ped_anisotropy": (0.01, 1.0),
     "veh_strength": (0.01, 30.0), "veh_range": (0.05, 5.0), "veh_ahead": (0.0, 3.0), "veh_lateral": (0.0, 5.0),
-    "veh_yield": (0.0, 1.0), "veh_v50": (0.0, 5.0), "veh_behind": (0.0, 1.0),
+    "veh_yield": (0.0, 1.0), "veh_v50": (0.0, 5.0), "veh_behind": (0.0, 1.0), "veh_rest": (0.0, 1.0),
     "ttc_strength": (0.0, 30.0), "ttc_horizon": (0.1, 5.0),
 }
-EXTRA_START = {"veh_yield": 0.3, "veh_v50": 0.5, "veh_behind": 0.5, "ttc_strength": 1.0}
+EXTRA_START = {"veh_yield": 0.3, "veh_v50": 0.5, "veh_behind": 0.5, "ttc_strength": 1.0, "veh_rest": 0.3}
 """Where a fit starts a parameter whose default is off (0, or 1 for ``veh_behind``): from the off value
 the log-space simplex would barely move it (a start of 0 becomes the 1e-3 floor)."""
 _FLOOR = 1e-3  # log space needs positive values: bounds of 0 become this

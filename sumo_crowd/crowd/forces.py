@@ -61,16 +61,17 @@ def vehicle_distance(pos, vehicles) -> np.ndarray:
     return np.hypot(dx, dy)
 
 
-def speed_gate(speed, v50: float):
-    """The vehicle force's share at vehicle speed ``speed``: ``v / (v + v50)`` (1 where ``v50`` is 0:
-    off). A parked or creeping car repels no one; its body still does (the hard limit)."""
+def speed_gate(speed, v50: float, rest: float = 0.0):
+    """The vehicle force's share at vehicle speed ``speed``: ``rest + (1 - rest) v / (v + v50)`` (1 where
+    ``v50`` is 0: off). ``rest`` is the share a stopped vehicle keeps: its body is an obstacle whatever
+    its speed (0: a parked car repels no one, only the hard limit holds people off its body)."""
     if v50 <= 0:
         return 1.0
-    return speed / (speed + v50)
+    return rest + (1.0 - rest) * speed / (speed + v50)
 
 
 def vehicles_term(pos, vehicles, veh_valid, strength: float, range_: float, ahead: float,
-                  lateral: float, v50: float = 0.0, behind: float = 1.0) -> np.ndarray:
+                  lateral: float, v50: float = 0.0, behind: float = 1.0, rest: float = 0.0) -> np.ndarray:
     """Repulsion from vehicle footprints, stronger ahead of a moving vehicle and pushing sideways out of
     its path (after the vehicle term of D. Yang, U. Ozguner, K. Redmill, IEEE IV 2018; see
     :mod:`sumo_crowd.crowd.social_force`).
@@ -80,7 +81,7 @@ def vehicles_term(pos, vehicles, veh_valid, strength: float, range_: float, ahea
     vehicle is "closer" than it looks), and the force ``A exp(-d_eff / B)`` points away from the nearest
     point of the body, plus ``lateral`` times the sideways unit vector out of the vehicle's path for
     pedestrians ahead of its rear bumper (people step aside rather than run ahead of a car). The force
-    is scaled by :func:`speed_gate` (``v50``) and by ``behind`` for pedestrians behind the rear bumper
+    is scaled by :func:`speed_gate` (``v50``, ``rest``) and by ``behind`` for pedestrians behind the rear bumper
     (a car driving away threatens no one); the defaults leave both off.
     """
     if vehicles.shape[1] == 0:
@@ -102,7 +103,7 @@ def vehicles_term(pos, vehicles, veh_valid, strength: float, range_: float, ahea
     ny = np.where(inside, side, side * dy / np.maximum(d_geo, _EPS))
     ny = ny + lateral * side * (lon > -half_l)
     norm = np.maximum(np.hypot(nx, ny), _EPS)
-    gain = speed_gate(speed, v50) * np.where(lon < -half_l, behind, 1.0)
+    gain = speed_gate(speed, v50, rest) * np.where(lon < -half_l, behind, 1.0)
     mag = np.where(veh_valid, strength * gain * np.exp(-d_eff / range_), 0.0) / norm
     fx_v, fy_v = mag * nx, mag * ny  # vehicle frame -> world
     fx = fx_v * c - fy_v * s

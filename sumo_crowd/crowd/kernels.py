@@ -74,7 +74,7 @@ def _gap(x, y, i, veh, veh_valid):
 
 
 @jit
-def _vehicle_force(x, y, row, strength, range_, ahead, lateral, v50, behind):
+def _vehicle_force(x, y, row, strength, range_, ahead, lateral, v50, behind, rest):
     """(fx, fy) of one vehicle (:func:`sumo_crowd.crowd.forces.vehicles_term`)."""
     c, s = math.cos(row[2]), math.sin(row[2])
     rx, ry = x - row[0], y - row[1]
@@ -98,7 +98,7 @@ def _vehicle_force(x, y, row, strength, range_, ahead, lateral, v50, behind):
         nx_, ny_ = sx * dx / max(d_geo, _EPS), side * dy / max(d_geo, _EPS)
     if lon > -half_l:
         ny_ = ny_ + lateral * side
-    gain = (speed / (speed + v50) if v50 > 0 else 1.0) * (behind if lon < -half_l else 1.0)
+    gain = (rest + (1.0 - rest) * speed / (speed + v50) if v50 > 0 else 1.0) * (behind if lon < -half_l else 1.0)
     mag = strength * gain * math.exp(-d_eff / range_) / max(math.hypot(nx_, ny_), _EPS)
     fxv, fyv = mag * nx_, mag * ny_
     return fxv * c - fyv * s, fxv * s + fyv * c
@@ -326,10 +326,11 @@ def proposal_kernel(pos, vel, goal, v0, nbr_pos, nbr_valid, veh, veh_valid, vehi
                     has_walk, prm, dt, radius):
     """The social force step before the limits (:meth:`SocialForce.step`): -> proposed positions (P, 2).
     ``prm``: tau, ped_strength, ped_range, ped_anisotropy, veh_strength, veh_range, veh_ahead,
-    veh_lateral, veh_yield, wall_strength, wall_range, speed_ratio, veh_v50, veh_behind, ttc_strength, ttc_horizon."""
+    veh_lateral, veh_yield, wall_strength, wall_range, speed_ratio, veh_v50, veh_behind, ttc_strength, ttc_horizon,
+    veh_rest."""
     tau, a_p, b_p, lam, a_v, b_v, ahead, lateral, yld, a_w, b_w, ratio = (
         prm[0], prm[1], prm[2], prm[3], prm[4], prm[5], prm[6], prm[7], prm[8], prm[9], prm[10], prm[11])
-    v50, behind, a_t, h_t = prm[12], prm[13], prm[14], prm[15]
+    v50, behind, a_t, h_t, rest = prm[12], prm[13], prm[14], prm[15], prm[16]
     p, kn = nbr_valid.shape
     out = np.empty((p, 2))
     relax = math.exp(-dt / tau)
@@ -358,7 +359,7 @@ def proposal_kernel(pos, vel, goal, v0, nbr_pos, nbr_valid, veh, veh_valid, vehi
         if vehicles:
             for v in range(veh.shape[1]):
                 if veh_valid[r, v]:
-                    gx, gy = _vehicle_force(x, y, veh[r, v], a_v, b_v, ahead, lateral, v50, behind)
+                    gx, gy = _vehicle_force(x, y, veh[r, v], a_v, b_v, ahead, lateral, v50, behind, rest)
                     fx += gx
                     fy += gy
             if a_t > 0:

@@ -60,6 +60,9 @@ class SocialForceParams:
     """m/s: the vehicle force scaled by v / (v + veh_v50) at vehicle speed v (0: off)."""
     veh_behind: float = 1.0
     """Share of the vehicle force on pedestrians behind its rear bumper (1: all of it)."""
+    veh_rest: float = 0.0
+    """Share of the vehicle force a stopped vehicle keeps under the speed gate (``veh_v50``): its body
+    repels like an obstacle at any speed (0: a stopped vehicle repels no one)."""
     ttc_strength: float = 0.0
     """m/s^2: anticipation, repulsion from the predicted closest approach to a vehicle
     (:func:`forces.ttc_term`, its range ``veh_range``; 0: off)."""
@@ -119,7 +122,7 @@ class SocialForce(CrowdModel):
         p = self.params
         self._prm = np.array([p.tau, p.ped_strength, p.ped_range, p.ped_anisotropy, p.veh_strength, p.veh_range,
                               p.veh_ahead, p.veh_lateral, p.veh_yield, p.wall_strength, p.wall_range, p.speed_ratio,
-                              p.veh_v50, p.veh_behind, p.ttc_strength, p.ttc_horizon])
+                              p.veh_v50, p.veh_behind, p.ttc_strength, p.ttc_horizon, p.veh_rest])
 
     def forces(self, state: CrowdState, scene: Scene) -> np.ndarray:
         """The interaction forces (pedestrians, vehicles, walls), without the driving term."""
@@ -129,7 +132,7 @@ class SocialForce(CrowdModel):
                                 p.ped_anisotropy)
         if self.vehicles:
             f += forces.vehicles_term(state.pos, scene.vehicles, scene.veh_valid, p.veh_strength, p.veh_range,
-                                      p.veh_ahead, p.veh_lateral, p.veh_v50, p.veh_behind)
+                                      p.veh_ahead, p.veh_lateral, p.veh_v50, p.veh_behind, p.veh_rest)
             f += forces.ttc_term(state.pos, state.vel, scene.vehicles, scene.veh_valid, p.ttc_strength, p.veh_range,
                                  p.ttc_horizon)
         f += forces.walls(state.pos, scene.walkable, p.wall_strength, p.wall_range)

@@ -56,7 +56,7 @@ def _compare(make, walkable, per_ped_vehicles, steps=25, seed=0):
 def test_compiled_step_matches_numpy(walkable, per_ped):
     strong = SocialForceParams(tau=0.3, ped_strength=8.0, ped_range=0.3, veh_strength=20.0, veh_lateral=2.0,
                                veh_yield=0.5, veh_v50=0.8,
-                               veh_behind=0.3, ttc_strength=4.0, ttc_horizon=0.8)
+                               veh_behind=0.3, veh_rest=0.2, ttc_strength=4.0, ttc_horizon=0.8)
     reverted = _compare(lambda c: SocialForce(strong, compiled=c), walkable, per_ped)
     assert reverted >= 0
     _compare(lambda c: SocialForce(strong, vehicles=False, compiled=c), walkable, per_ped, steps=10)

@@ -131,6 +131,12 @@ def test_speed_gate_and_behind_weight_of_the_vehicle_force():
     np.testing.assert_allclose(vehicles_term(pos, moving, valid, 3.0, 1.0, 0.3, 0.5, v50=2.0), 0.5 * base)
     got = vehicles_term(pos, moving, valid, 3.0, 1.0, 0.3, 0.5, behind=0.25)
     np.testing.assert_allclose(got, [base[0], 0.25 * base[1]])
+    # rest: a stopped car keeps that share of the full force (its body is an obstacle), a moving one more
+    full_parked = vehicles_term(pos, parked, valid, 3.0, 1.0, 0.3, 0.5)
+    np.testing.assert_allclose(vehicles_term(pos, parked, valid, 3.0, 1.0, 0.3, 0.5, v50=1.0, rest=0.4),
+                               0.4 * full_parked)
+    np.testing.assert_allclose(vehicles_term(pos, moving, valid, 3.0, 1.0, 0.3, 0.5, v50=2.0, rest=0.4),
+                               (0.4 + 0.6 * 0.5) * base)
 
 
 def test_ttc_term_pushes_out_of_a_coming_conflict_only():

@@ -83,3 +83,17 @@ def test_pedestrians_option_checks():
         with_pedestrians(spec, "jupedsim")
     with pytest.raises(UserError, match="unknown pedestrian model"):
         SumoSimulator(pedestrians="social")
+
+
+def test_batch_names_the_crowd_calibration_of_reactive_scenarios(tmp_path):
+    from sumo_crowd.cli import build_parser
+    from sumo_crowd.commands.batch import config_from_args
+    from sumo_crowd.crowd.social_force import PARAMS_FILE
+    from sumo_crowd.fileio import file_sha256
+
+    argv = ["batch", "--scenarios", "crosswalk", "--planners", "straight", "--episodes", "1", "--out", str(tmp_path / "b")]
+    _, _, info = config_from_args(build_parser().parse_args(argv + ["--pedestrians", "reactive"]))
+    assert info["crosswalk"]["crowd_params"] == str(PARAMS_FILE)
+    assert info["crosswalk"]["crowd_params_sha256"] == file_sha256(PARAMS_FILE)
+    _, _, info = config_from_args(build_parser().parse_args(argv + ["--pedestrians", "striping"]))
+    assert "crowd_params_sha256" not in info["crosswalk"]  # SUMO's own walkers: no calibration involved
