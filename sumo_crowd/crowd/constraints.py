@@ -9,7 +9,8 @@
    sweeps, simulated pedestrians only).
 
 4. **Vehicles** (models that see them, ``vehicles=True``): a step ending within ``BODY_RADIUS`` of a
-   vehicle body is pushed back out.
+   vehicle body, where it is now or where it will be one step on at its speed and heading, is pushed
+   back out (people keep clear of a car that brakes as of one that drives on).
 
 Then every pedestrian whose step still breaks a limit (an overlap above ``MAX_OVERLAP`` that is also
 larger than the one it had before the step, a wall, the speed) goes back to its previous position
@@ -106,6 +107,13 @@ def vehicles_next(scene: Scene, dt: float) -> np.ndarray:
     return veh
 
 
+def vehicle_bodies(scene: Scene, dt: float) -> tuple[np.ndarray, np.ndarray]:
+    """The bodies a step must keep clear of: each vehicle now and moved on by one step -> (veh, valid),
+    (P or 1, 2V, 6) and (P or 1, 2V)."""
+    return (np.concatenate([scene.vehicles, vehicles_next(scene, dt)], axis=1),
+            np.concatenate([scene.veh_valid, scene.veh_valid], axis=1))
+
+
 def _vehicle_gaps(pos: np.ndarray, veh: np.ndarray, valid: np.ndarray) -> np.ndarray:
     """(P,) distance from each pedestrian centre to the nearest vehicle body (inf: none)."""
     if veh.shape[1] == 0:
@@ -114,19 +122,20 @@ def _vehicle_gaps(pos: np.ndarray, veh: np.ndarray, valid: np.ndarray) -> np.nda
 
 
 def clear_of_vehicles(old: np.ndarray, new: np.ndarray, scene: Scene, dt: float) -> np.ndarray:
-    """Push steps that would end inside a vehicle body (within BODY_RADIUS of it) back out, away from
-    the body's nearest point (for models that see vehicles: people do not walk into a car)."""
+    """Push steps that would end inside a vehicle body (within BODY_RADIUS of it, now or one step on)
+    back out, away from the body's nearest point (for models that see vehicles: people do not walk
+    into a car)."""
     if scene.vehicles.shape[1] == 0 or not len(new):
         return new
-    veh = vehicles_next(scene, dt)
+    veh, valid = vehicle_bodies(scene, dt)
     for _ in range(2):
-        gap = _vehicle_gaps(new, veh, scene.veh_valid)
+        gap = _vehicle_gaps(new, veh, valid)
         bad = gap < BODY_RADIUS
         if not bad.any():
             break
         h = 1e-3
         g = np.stack([_vehicle_gaps(new[bad] + d, veh if veh.shape[0] == 1 else veh[bad],
-                                    scene.veh_valid if scene.veh_valid.shape[0] == 1 else scene.veh_valid[bad])
+                                    valid if valid.shape[0] == 1 else valid[bad])
                       - gap[bad] for d in (np.array([h, 0.0]), np.array([0.0, h]))], axis=1) / h
         g = g / np.maximum(np.linalg.norm(g, axis=1, keepdims=True), _EPS)
         new = new.copy()
@@ -153,8 +162,9 @@ def violations(old: np.ndarray, new: np.ndarray, scene: Scene, dt: float, vehicl
     ``vehicles`` also ending inside a vehicle body nearer than it began)."""
     bad = np.linalg.norm(new - old, axis=1) > MAX_STEP_SPEED * dt
     if vehicles and scene.vehicles.shape[1]:
-        g_new = _vehicle_gaps(new, vehicles_next(scene, dt), scene.veh_valid)
-        g_old = _vehicle_gaps(old, vehicles_next(scene, dt), scene.veh_valid)
+        veh, valid = vehicle_bodies(scene, dt)
+        g_new = _vehicle_gaps(new, veh, valid)
+        g_old = _vehicle_gaps(old, veh, valid)
         bad |= (g_new < BODY_RADIUS) & (g_new < g_old - 1e-9)
     if scene.walkable is not None and len(new):
         bad |= _outside(scene.walkable, old, new)

@@ -291,11 +291,20 @@ def enforce_kernel(old, proposed, nbr_pos, nbr_vel, nbr_valid, nbr_index, share_
     new = proposed.copy()
     _clamp(old, new, dt)
     vehicles = vehicles and veh.shape[1] > 0 and p > 0
-    vnext = veh.copy()
+    nv = veh.shape[1]  # the bodies to keep clear of: each vehicle now (0..V-1) and one step on (V..2V-1)
+    vnext = np.empty((veh.shape[0], 2 * nv, 6))
+    vboth = np.empty((veh_valid.shape[0], 2 * nv), np.bool_)
     for r in range(veh.shape[0]):
-        for v in range(veh.shape[1]):
-            vnext[r, v, 0] += dt * veh[r, v, 3] * math.cos(veh[r, v, 2])
-            vnext[r, v, 1] += dt * veh[r, v, 3] * math.sin(veh[r, v, 2])
+        for v in range(nv):
+            vnext[r, v] = veh[r, v]
+            vnext[r, nv + v] = veh[r, v]
+            vnext[r, nv + v, 0] += dt * veh[r, v, 3] * math.cos(veh[r, v, 2])
+            vnext[r, nv + v, 1] += dt * veh[r, v, 3] * math.sin(veh[r, v, 2])
+    for r in range(veh_valid.shape[0]):
+        for v in range(nv):
+            vboth[r, v] = veh_valid[r, v]
+            vboth[r, nv + v] = veh_valid[r, v]
+    veh_valid = vboth
     if vehicles:
         _clear_of_vehicles(old, new, vnext, veh_valid, dt, radius)
     if has_walk:

@@ -151,3 +151,18 @@ def test_ttc_term_pushes_out_of_a_coming_conflict_only():
     assert f[0, 1] > 0.05  # pushed to the left (+y), out of the predicted closest approach
     assert np.abs(f[1]).max() == 0.0  # closest approach lies in the past: no force
     assert np.abs(ttc_term(pos, vel, car, valid, 0.0, 1.0, 2.0)).max() == 0.0  # off
+
+
+@pytest.mark.parametrize("compiled", [False, True], ids=["numpy", "compiled"])
+def test_no_step_into_where_a_vehicle_is_now_nor_where_it_will_be(compiled):
+    # a car at the origin heading +x at 2 m/s (0.4 m on in a 0.2 s step); a walker 0.35 m behind its
+    # rear bumper walking after it at 1.3 m/s: where the car will be, the step is clear; where it is now
+    # (it may brake), it would end 0.09 m from the body: held at least a body radius off both
+    car = np.array([[[0.0, 0.0, 0.0, 2.0, 4.5, 1.8]]])
+    pos = np.array([[-2.25 - 0.35, 0.0]])
+    state = CrowdState(pos, np.array([[1.3, 0.0]]), np.array([[20.0, 0.0]]), np.array([1.3]))
+    scene = Scene(np.zeros((1, 0, 2)), np.zeros((1, 0, 2)), np.zeros((1, 0), bool), car, np.ones((1, 1), bool))
+    params = SocialForceParams(tau=0.05, veh_strength=0.01, veh_lateral=0.0, speed_ratio=1.5)
+    new, _ = SocialForce(params, compiled=compiled).step(state, scene, 0.2)
+    assert new[0, 0] > pos[0, 0]  # it did walk on
+    assert vehicle_distance(new, car)[0, 0] >= BODY_RADIUS - 1e-9

@@ -77,6 +77,24 @@ def test_closing_speed_split_head_on_and_from_the_side():
     assert e["robot_part"] == pytest.approx(-0.4)
 
 
+def test_a_robot_turning_on_the_spot_sweeps_its_corner_into_the_agent():
+    # robot 2 x 1.2 at the origin, speed 0, turning +0.35 rad in one 0.2 s step; a pedestrian standing
+    # ahead-left of its front-left corner: the corner swings towards it
+    t = _tracks([0, 0], [0.0, 0.0], [1.2, 1.0], [0.0, 0.0])
+    t.loc[(t.agent_id == "robot") & (t.step == 1), "heading"] = 0.35
+    e = encounter(t, "x1", 1)
+    assert e["robot_speed"] == pytest.approx(0.0)  # the centre did not move
+    # the corner (1, 0.6) moves by R(0.35)(1, 0.6) - (1, 0.6) over 0.2 s
+    c, s = np.cos(0.35), np.sin(0.35)
+    v = (np.array([c - 0.6 * s, s + 0.6 * c]) - [1.0, 0.6]) / 0.2
+    u = unit_towards_agent([0, 0, 0], "rect", 2.0, 1.2, PEDESTRIAN, [1.2, 1.0], 0.0, [0.6, 0.6])
+    assert e["robot_part"] == pytest.approx(float(v @ u)) and e["robot_part"] > 0.2  # robot at fault
+    # turning the other way swings the corner away; a disc robot's turn moves nothing
+    t.loc[(t.agent_id == "robot") & (t.step == 1), "heading"] = -0.35
+    assert encounter(t, "x1", 1)["robot_part"] < 0
+    assert encounter(t, "x1", 1, shape="disc")["robot_part"] == pytest.approx(0.0)
+
+
 def test_collision_fields_pick_the_touching_agent():
     t = _tracks([0, 0], [1.0, 0.0], [1.1, 0.0], [0.0, 0.0], kind="vehicle")  # bumper to bumper at step 1
     f = collision_fields(t, "collision")
