@@ -10,7 +10,7 @@ import numpy as np
 from planner.compiled import jit
 from planner.road.drivable import DrivableMap
 from sumo_crowd.crowd.base import BODY_RADIUS, MAX_OVERLAP
-from sumo_crowd.crowd.constraints import SEPARATION_SWEEPS, SEPARATION_TARGET
+from sumo_crowd.crowd.constraints import SEPARATION_SWEEPS, SEPARATION_TARGET, vehicle_bodies
 from sumo_crowd.crowd.kernels import enforce_kernel, proposal_kernel
 
 
@@ -65,8 +65,10 @@ def pack(scene) -> tuple:
 
 def enforce(old, proposed, scene, dt: float, vehicles: bool = False, packed: tuple | None = None) -> np.ndarray:
     """:func:`sumo_crowd.crowd.constraints.enforce`, compiled."""
-    npos, nvel, nvalid, idx, share_on, veh, vvalid, flat, nx, ny, ox, oy, inv, walk = packed or pack(scene)
-    return enforce_kernel(_f64(old), _f64(proposed), npos, nvel, nvalid, idx, share_on, veh, vvalid, bool(vehicles),
+    npos, nvel, nvalid, idx, share_on, _, _, flat, nx, ny, ox, oy, inv, walk = packed or pack(scene)
+    bodies, valid = vehicle_bodies(scene, dt)
+    return enforce_kernel(_f64(old), _f64(proposed), npos, nvel, nvalid, idx, share_on, _f64(bodies),
+                          np.ascontiguousarray(valid, dtype=np.bool_), bool(vehicles),
                           flat, nx, ny, ox, oy, inv, walk, float(dt), BODY_RADIUS, MAX_OVERLAP,
                           SEPARATION_TARGET, SEPARATION_SWEEPS)
 

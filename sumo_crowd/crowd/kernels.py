@@ -286,27 +286,14 @@ def _violations(old, new, nbr_pos, nbr_vel, nbr_valid, nbr_index, veh, veh_valid
 @jit
 def enforce_kernel(old, proposed, nbr_pos, nbr_vel, nbr_valid, nbr_index, share_on, veh, veh_valid, vehicles, flat,
                    nx, ny, ox, oy, inv, has_walk, dt, radius, max_overlap, target, sweeps):
-    """:func:`sumo_crowd.crowd.constraints.enforce`: -> the new positions (P, 2)."""
+    """:func:`sumo_crowd.crowd.constraints.enforce`: -> the new positions (P, 2). ``veh``, ``veh_valid``:
+    the bodies to keep clear of (:func:`sumo_crowd.crowd.constraints.vehicle_bodies`)."""
     p = old.shape[0]
     new = proposed.copy()
     _clamp(old, new, dt)
     vehicles = vehicles and veh.shape[1] > 0 and p > 0
-    nv = veh.shape[1]  # the bodies to keep clear of: each vehicle now (0..V-1) and one step on (V..2V-1)
-    vnext = np.empty((veh.shape[0], 2 * nv, 6))
-    vboth = np.empty((veh_valid.shape[0], 2 * nv), np.bool_)
-    for r in range(veh.shape[0]):
-        for v in range(nv):
-            vnext[r, v] = veh[r, v]
-            vnext[r, nv + v] = veh[r, v]
-            vnext[r, nv + v, 0] += dt * veh[r, v, 3] * math.cos(veh[r, v, 2])
-            vnext[r, nv + v, 1] += dt * veh[r, v, 3] * math.sin(veh[r, v, 2])
-    for r in range(veh_valid.shape[0]):
-        for v in range(nv):
-            vboth[r, v] = veh_valid[r, v]
-            vboth[r, nv + v] = veh_valid[r, v]
-    veh_valid = vboth
     if vehicles:
-        _clear_of_vehicles(old, new, vnext, veh_valid, dt, radius)
+        _clear_of_vehicles(old, new, veh, veh_valid, dt, radius)
     if has_walk:
         _keep_inside(flat, nx, ny, ox, oy, inv, old, new, dt)
     if nbr_valid.shape[1] > 0 and p > 0:
@@ -317,10 +304,10 @@ def enforce_kernel(old, proposed, nbr_pos, nbr_vel, nbr_valid, nbr_index, share_
     g_old = np.empty(p)
     if vehicles:
         for i in range(p):
-            g_old[i] = _gap(old[i, 0], old[i, 1], i, vnext, veh_valid)
+            g_old[i] = _gap(old[i, 0], old[i, 1], i, veh, veh_valid)
     bad = np.zeros(p, np.bool_)
     for _ in range(p + 1):
-        if not _violations(old, new, nbr_pos, nbr_vel, nbr_valid, nbr_index, vnext, veh_valid, g_old, vehicles,
+        if not _violations(old, new, nbr_pos, nbr_vel, nbr_valid, nbr_index, veh, veh_valid, g_old, vehicles,
                            flat, nx, ny, ox, oy, inv, has_walk, dt, radius, max_overlap, bad):
             break
         for i in range(p):

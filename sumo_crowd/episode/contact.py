@@ -33,7 +33,8 @@ from planner.types import DISC, PED_RADIUS, PEDESTRIAN, RECT, VEHICLE
 from sumo_crowd.episode.collisions import clearances
 
 AT_FAULT_MPS = 0.2
-"""A collision counts as *robot at fault* when the robot drove towards the agent faster than this."""
+"""A collision counts as *robot at fault* when the robot drove or turned towards the agent faster than
+this (its body point nearest the agent)."""
 
 
 def robot_shape_of(spec) -> str:

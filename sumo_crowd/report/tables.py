@@ -5,8 +5,9 @@ the episodes that did not err, with Wilson score intervals. Path length and time
 successful episodes; planning time, near misses, the humans' extra path and time, disturbance and
 car time loss over the episodes where they are defined; means carry Student-t intervals.
 
-A *robot-at-fault* collision is one where the robot drove towards the agent faster than
-:data:`sumo_crowd.episode.contact.AT_FAULT_MPS` (0.2 m/s) over the step into contact
+A *robot-at-fault* collision is one where the robot's body point nearest the agent moved towards it
+(driving or turning) faster than :data:`sumo_crowd.episode.contact.AT_FAULT_MPS` (0.2 m/s) over the
+step into contact
 (``collision_approach_mps``; batches older than that column show "–").
 """
 
