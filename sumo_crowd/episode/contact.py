@@ -6,15 +6,15 @@ measured at the last step *before* the contact (or before the near miss began), 
 still apart. Its unit vector ``u`` points from the robot to the agent.
 
 Over the step into the contact, each body's velocity is its displacement divided by the step's
-duration; the robot's is that of its body point at the line's robot end (the point fixed in the
-robot's frame, moved from the pose before to the pose after), so a rectangle that turns on the spot
-sweeps its corner into the agent as surely as one that drives. The *closing speed*
-``(v_robot - v_agent) . u`` splits into
+duration. The *closing speed* splits into what each body's own motion did to the gap between them:
 
-* ``robot_part = v_robot . u``: the robot's own velocity towards the agent (positive: the robot was
-  driving or turning into the agent) -- the summary's ``collision_approach_mps``;
-* ``agent_part = -v_agent . u``: the agent's velocity towards the robot (positive: it walked or drove
-  into the robot).
+* ``robot_part``: how fast the robot's own motion over the step (driving and turning: its pose before
+  against its pose after, the agent held where it was) closed the gap (positive: the robot drove or
+  turned into the agent) -- the summary's ``collision_approach_mps``. For a robot driving straight at
+  a flat face this is ``v_robot . u``; it also sees a rectangle that turns on the spot and sweeps a
+  corner or its side into the agent, which the centre's velocity does not;
+* ``agent_part``: the same for the agent's motion, the robot held at its pose before (positive: it
+  walked or drove into the robot).
 
 The robot is a rectangle ``length x width`` at its heading, or a disc of diameter ``length`` when
 its shape is ``"disc"`` (``RobotSpec.shape``, the summary's ``robot_shape``; anything else, or an
@@ -33,8 +33,8 @@ from planner.types import DISC, PED_RADIUS, PEDESTRIAN, RECT, VEHICLE
 from sumo_crowd.episode.collisions import clearances
 
 AT_FAULT_MPS = 0.2
-"""A collision counts as *robot at fault* when the robot drove or turned towards the agent faster than
-this (its body point nearest the agent)."""
+"""A collision counts as *robot at fault* when the robot's own motion (driving or turning) closed the gap
+to the agent faster than this."""
 
 
 def robot_shape_of(spec) -> str:
@@ -123,17 +123,12 @@ def _velocity(before: pd.Series, after: pd.Series) -> np.ndarray:
     return np.array([after["vx"], after["vy"]], float)
 
 
-def _body_point_velocity(point, before: pd.Series, after: pd.Series) -> np.ndarray:
-    """Velocity of the robot body point at ``point`` (world, at pose ``before``) over the step to
-    ``after``: the point kept in the robot's frame, so both driving and turning move it."""
-    dt = float(after["t"] - before["t"])
-    if dt <= 0:
-        return np.array([after["vx"], after["vy"]], float)
-    h0, h1 = float(before["heading"]), float(after["heading"])
-    d = np.asarray(point, float) - np.array([before["x"], before["y"]], float)
-    c, s = math.cos(h1 - h0), math.sin(h1 - h0)
-    moved = np.array([after["x"], after["y"]], float) + np.array([c * d[0] - s * d[1], s * d[0] + c * d[1]])
-    return (moved - np.asarray(point, float)) / dt
+def _gap(robot: pd.Series, agent: pd.Series, shape: str) -> float:
+    """Signed clearance between the robot and the agent at the poses of these two track rows."""
+    return float(robot_clearances(np.array([robot["x"], robot["y"], robot["heading"], 0.0]), shape,
+                                  float(robot["length"]), float(robot["width"]), np.array([_kind_code(str(agent["kind"]))]),
+                                  np.array([[agent["x"], agent["y"]]], float), np.array([float(agent["heading"])]),
+                                  np.array([[agent["length"], agent["width"]]], float))[0])
 
 
 def encounter(tracks: pd.DataFrame, agent_id: str, step: int, shape: str = RECT) -> dict:
@@ -156,14 +151,14 @@ def encounter(tracks: pd.DataFrame, agent_id: str, step: int, shape: str = RECT)
         v_r, v_a = np.array([r1["vx"], r1["vy"]], float), np.array([a1["vx"], a1["vy"]], float)
     else:
         v_r, v_a = _velocity(r0, r1), _velocity(a0, a1)
-    pose0 = [r0["x"], r0["y"], r0["heading"]]
-    dims = (float(r0["length"]), float(r0["width"]))
-    agent0 = (_kind_code(kind), [a0["x"], a0["y"]], float(a0["heading"]), [a0["length"], a0["width"]])
-    u = unit_towards_agent(pose0, shape, *dims, *agent0)
-    v_point = v_r
-    if prev != step and shape != DISC:  # a disc looks the same at any heading: its centre's velocity
-        v_point = _body_point_velocity(nearest_points(pose0, shape, *dims, *agent0)[0], r0, r1)
-    robot_part, agent_part = float(v_point @ u), float(-(v_a @ u))
+    dt = float(r1["t"] - r0["t"])
+    before = _gap(r0, a0, shape) if prev != step and dt > 0 else 0.0
+    if before > 0:  # still apart: what each one's own motion did to the gap
+        robot_part, agent_part = (before - _gap(r1, a0, shape)) / dt, (before - _gap(r0, a1, shape)) / dt
+    else:  # already touching (or one row): the velocities along the line between the centres' nearest points
+        u = unit_towards_agent([r0["x"], r0["y"], r0["heading"]], shape, float(r0["length"]), float(r0["width"]),
+                               _kind_code(kind), [a0["x"], a0["y"]], float(a0["heading"]), [a0["length"], a0["width"]])
+        robot_part, agent_part = float(v_r @ u), float(-(v_a @ u))
     return {"robot_speed": float(np.hypot(*v_r)), "agent_speed": float(np.hypot(*v_a)), "robot_part": robot_part,
             "agent_part": agent_part, "closing": robot_part + agent_part, "kind": kind, "before_step": int(prev)}
 

@@ -79,17 +79,22 @@ def test_closing_speed_split_head_on_and_from_the_side():
 
 def test_a_robot_turning_on_the_spot_sweeps_its_corner_into_the_agent():
     # robot 2 x 1.2 at the origin, speed 0, turning +0.35 rad in one 0.2 s step; a pedestrian standing
-    # ahead-left of its front-left corner: the corner swings towards it
-    t = _tracks([0, 0], [0.0, 0.0], [1.2, 1.0], [0.0, 0.0])
+    # 0.1 m beside the front half of its left side: the front swings into it
+    t = _tracks([0, 0], [0.0, 0.0], [0.9, 1.05], [0.0, 0.0])
     t.loc[(t.agent_id == "robot") & (t.step == 1), "heading"] = 0.35
     e = encounter(t, "x1", 1)
     assert e["robot_speed"] == pytest.approx(0.0)  # the centre did not move
-    # the corner (1, 0.6) moves by R(0.35)(1, 0.6) - (1, 0.6) over 0.2 s
-    c, s = np.cos(0.35), np.sin(0.35)
-    v = (np.array([c - 0.6 * s, s + 0.6 * c]) - [1.0, 0.6]) / 0.2
-    u = unit_towards_agent([0, 0, 0], "rect", 2.0, 1.2, PEDESTRIAN, [1.2, 1.0], 0.0, [0.6, 0.6])
-    assert e["robot_part"] == pytest.approx(float(v @ u)) and e["robot_part"] > 0.2  # robot at fault
-    # turning the other way swings the corner away; a disc robot's turn moves nothing
+    ped = (np.array([PEDESTRIAN]), np.array([[0.9, 1.05]]), np.zeros(1), np.array([[0.6, 0.6]]))
+    before = robot_clearances(np.array([0, 0, 0.0, 0]), "rect", 2.0, 1.2, *ped)[0]
+    after = robot_clearances(np.array([0, 0, 0.35, 0]), "rect", 2.0, 1.2, *ped)[0]
+    assert after < 0 < before  # the turn alone made the contact
+    assert e["robot_part"] == pytest.approx((before - after) / 0.2) and e["robot_part"] > 0.2  # robot at fault
+    assert e["agent_part"] == pytest.approx(0.0)
+    # the side, not only a corner: a pedestrian beside the rear half; turning left swings the rear into it
+    t = _tracks([0, 0], [0.0, 0.0], [-0.6, -1.0], [0.0, 0.0])
+    t.loc[(t.agent_id == "robot") & (t.step == 1), "heading"] = 0.35
+    assert encounter(t, "x1", 1)["robot_part"] > 0.2
+    # turning the other way swings it away; a disc robot's turn moves nothing
     t.loc[(t.agent_id == "robot") & (t.step == 1), "heading"] = -0.35
     assert encounter(t, "x1", 1)["robot_part"] < 0
     assert encounter(t, "x1", 1, shape="disc")["robot_part"] == pytest.approx(0.0)
