@@ -69,7 +69,7 @@ def verdict(robot_part: float, agent_part: float) -> str:
     if robot_in and agent_in:
         return "both moved in"
     if robot_in:
-        return "robot drove into it"
+        return "robot drove or turned into it"
     if agent_in:
         return "it moved into the robot"
     return "neither closing fast"

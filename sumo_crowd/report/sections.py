@@ -22,8 +22,9 @@ def summary_blocks(t1: pd.DataFrame, planners, budget: str, out_dir: Path) -> li
               Table(tabs["outcomes"], f"**Outcomes; {budget}.** Mean [95% confidence interval]. Rates over the "
                     "episodes that did not err (Wilson interval); path length and time to goal over successful "
                     "episodes; planning time per decision averaged over episodes (Student t interval). "
-                    "*Robot-at-fault collisions*: count (and % of episodes) of collisions in which the robot drove "
-                    "towards the agent faster than 0.2 m/s over the step into contact."),
+                    "*Robot-at-fault collisions*: count (and % of episodes) of collisions in which the robot's own "
+                    "motion (driving or turning) closed the gap to the agent faster than 0.2 m/s over the step into "
+                    "contact."),
               Image(plots.outcome_bars(t1, planners, out_dir / "outcomes.png"),
                     "Success and collision rates per scenario and overall (95% Wilson intervals)."),
               Table(tabs["impact"], f"**The people around; {budget}.** Near misses: agent-steps with a clearance "

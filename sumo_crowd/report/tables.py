@@ -48,7 +48,7 @@ SIGNED = ("agent_extra_time_s", "agent_extra_path_m")  # may be negative: no cli
 
 
 def at_fault(episodes: pd.DataFrame) -> pd.Series:
-    """Per episode: a collision in which the robot drove into the agent faster than 0.2 m/s (NaN where
+    """Per episode: a collision in which the robot drove or turned into the agent faster than 0.2 m/s (NaN where
     the batch predates ``collision_approach_mps``)."""
     approach = episodes["collision_approach_mps"] if "collision_approach_mps" in episodes else pd.Series(
         np.nan, index=episodes.index)

@@ -61,7 +61,7 @@ def test_collisions_section_explains_each_event(built):
     lines = [line for line in sec.splitlines() if line.startswith("| ") and "scene / plans /" in line]
     assert len(lines) == 2
     hit, graze = (lines[0], lines[1]) if "| collision |" in lines[0] else (lines[1], lines[0])
-    assert "pedestrian wall" in hit and "robot drove into it" in hit and "1.00 / 0.00" in hit
+    assert "pedestrian wall" in hit and "robot drove or turned into it" in hit and "1.00 / 0.00" in hit
     assert "yes, first by the decision at t=4.0 s (4 step(s) ahead)" in hit  # constant velocity saw it coming
     assert "pedestrian graze" in graze and "| 0.15 |" in graze and "| no |" in graze
     assert (rep / "collision_01.png").exists() and (rep / "near_miss_01.png").exists()
