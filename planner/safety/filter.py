@@ -1,6 +1,6 @@
-"""A safety layer any unicycle planner can wear: the chosen action is executed only if the robot can
-still stop afterwards without driving into anyone (:mod:`planner.safety.braking`, agents at constant velocity
-from the observation).
+"""A safety layer any unicycle planner can wear: the chosen action is executed only if its own step does
+not drive or turn the robot's body into anyone and the robot can still stop afterwards without driving
+into anyone (:mod:`planner.safety.braking`, agents at constant velocity from the observation).
 
 When the planner's action fails the test, the filter substitutes the best *safe* action of the action
 set: the one the planner valued most (when it reports per-action values, as the MCTS does in its
@@ -102,8 +102,10 @@ class SafetyFilter(Planner):
             pos1, vel = lane
         a = len(table)
         discs = AgentDiscs.from_agents(obs.agent_kind, obs.agent_size, obs.agent_heading)
-        return self.check.fault_gap(nxt, np.broadcast_to(pos1, (a, n, 2)), np.broadcast_to(vel, (a, n, 2)), discs, spec,
-                                     obs.agent_kind)
+        braking = self.check.fault_gap(nxt, np.broadcast_to(pos1, (a, n, 2)), np.broadcast_to(vel, (a, n, 2)), discs,
+                                       spec, obs.agent_kind)
+        sweep = self.check.sweep_gap(np.asarray(obs.robot, dtype=float), nxt, pos, discs, spec)  # turning in place too
+        return np.minimum(braking, sweep)
 
     @staticmethod
     def _lane_rollout(n: int, info: PlanInfo):

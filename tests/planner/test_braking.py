@@ -50,3 +50,16 @@ def test_time_to_collision_driving_on():
     pos = np.array([[[4.3, 0.0]], [[4.3, 0.0]]])  # 3 m from the front bumper, straight ahead of the first
     ttc = check.time_to_collision(robot, pos, np.zeros_like(pos), peds(1), SPEC)
     assert ttc[0] == pytest.approx(2.9, abs=0.11) and ttc[1] == pytest.approx(3.0)
+
+
+def test_turning_on_the_spot_into_someone_beside_the_robot_is_unsafe():
+    # the robot (2.0 x 1.2 m) stands at the origin; a pedestrian 0.05 m beside the front half of its
+    # left side. Turning left swings the front into it; standing, turning right or backing off do not
+    robot = np.array([0.0, 0.0, 0.0, 0.0])
+    ped = np.array([[0.6, 0.6 + 0.3 + 0.05]])
+    nxt = np.array([[0.0, 0.0, 0.35, 0.0], [0.0, 0.0, 0.0, 0.0], [0.0, 0.0, -0.35, 0.0]])
+    gaps = CHECK.sweep_gap(robot, nxt, ped, peds(1), SPEC)
+    assert gaps[0] < 0 and gaps[1] == np.inf and gaps[2] == np.inf
+    # far from everyone a turn is safe; the braking test alone saw all three as safe (the robot stands)
+    assert CHECK.sweep_gap(robot, nxt, ped + [0.0, 2.0], peds(1), SPEC).min() > 0
+    assert (CHECK.fault_gap(nxt, np.broadcast_to(ped, (3, 1, 2)), np.zeros((3, 1, 2)), peds(1), SPEC) == np.inf).all()
