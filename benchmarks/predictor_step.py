@@ -8,7 +8,8 @@ batch and the matrix-product peak of this CPU.
 ``--data``: the shipped dt1 models to time (``load_default(1, data)``), by default the issue-3 planner
 model (``mixed``: relative robot position only), the issue-10 one (``vci_sumo``: robot velocity and
 close-range inputs, agent heading frames) and the ORCA world's default (``orca``:
-``sumo_crowd/models/orca_mixed_dt1``, dt 0.25 s), interleaved in one run. ``--engines``: how the step's
+``sumo_crowd/models/orca_mixed_dt1``, dt 0.25 s; ``orca_social``: ``orca_mixed_social_dt1``, which also
+sees its neighbours in the encoder), interleaved in one run. ``--engines``: how the step's
 pointwise work runs (``numba``: the compiled passes, the default; ``torch``: the issue-9 torch passes).
 Per cell and (model, precision, engine), keys ``<what>_<data>``, with ``_bf16`` appended for bfloat16 and
 ``_torch`` for the torch engine: ``step_ms`` (one ``RNNPredictor.step``, chained on its own output as a
@@ -20,7 +21,9 @@ bare float32 ``nn.LSTM`` decoder call, the old hot path's core), ``step_vs_gates
 ``torch.mm`` on its workspace's buffers, timed alone in the same loop: the issue-25 aim is <= 1.5 at the
 precision ``auto`` picks), and for every model after the first ``step_ratio_<data>`` /
 ``step_cpu_ratio_<data>`` (its step's wall / CPU time over the first model's).
-``peak``: a 480x128x256 matrix product (one fused gate product at K=40, N=12) in float32 and bfloat16.
+``encode_ms_<data>`` (one ``RNNPredictor.encode`` of the N agents' 20-step histories, once per decision,
+first precision and engine; ``encode_ratio_<data>`` over the first model's). ``peak``: a 480x128x256
+matrix product (one fused gate product at K=40, N=12) in float32 and bfloat16.
 Times are medians over interleaved repeats (a new random order each repeat), so the ratios are within one
 run. Both precisions are timed by default: ``auto`` (printed as ``auto_precision``) picks bfloat16 only
 where the CPU multiplies it natively, and an emulated bfloat16 step is slow (~40 ms at K=40, N=12 on an
@@ -43,8 +46,9 @@ from planner.predictors.response_rnn import ModelConfig, ResponseRNN
 from planner.predictors.rnn_predictor import RNNPredictor
 
 
-WORLD_MODELS = {"orca": "orca_mixed_dt1"}
-"""``--data`` names of models shipped with a world (``sumo_crowd/models``): ``orca`` is the ORCA world's default."""
+WORLD_MODELS = {"orca": "orca_mixed_dt1", "orca_social": "orca_mixed_social_dt1"}
+"""``--data`` names of models shipped with a world (``sumo_crowd/models``): ``orca`` is the ORCA world's default,
+``orca_social`` the issue-22 dt1 model (agent frame, robot velocity and close range, neighbour features)."""
 
 
 def build_model(data: str) -> tuple[ResponseRNN, str]:
@@ -77,6 +81,22 @@ def median_ms(fn, repeats: int) -> float:
         fn()
         ts.append(time.perf_counter() - t0)
     return statistics.median(ts) * 1e3
+
+
+def encode_ms(preds: dict, hist: np.ndarray, rob: np.ndarray, repeats: int) -> dict:
+    """Median wall ms of one ``RNNPredictor.encode`` (what a decision pays once, before its tree) per
+    predictor, the predictors interleaved in a new random order each repeat."""
+    times, rng = {key: [] for key in preds}, np.random.default_rng(1)
+    keys = list(preds)
+    with torch.inference_mode():
+        for key in keys:
+            preds[key].encode(hist, rob)
+        for _ in range(repeats):
+            for i in rng.permutation(len(keys)):
+                t0 = time.perf_counter()
+                preds[keys[i]].encode(hist, rob)
+                times[keys[i]].append(time.perf_counter() - t0)
+    return {key: statistics.median(t) * 1e3 for key, t in times.items()}
 
 
 def matmul_peak(dtype: torch.dtype, repeats: int) -> tuple[float, float]:
@@ -203,6 +223,11 @@ def main() -> None:
                 if d != sets[0]:
                     row[f"step_ratio{tag}"] = round(s / step[sets[0], p, e][0], 3)
                     row[f"step_cpu_ratio{tag}"] = round(cpu / step[sets[0], p, e][2], 3)
+            enc = encode_ms({d: preds[d, precisions[0], engines[0]] for d in sets}, hist, rob, max(5, args.repeats // 10))
+            for d in sets:
+                row[f"encode_ms_{d}"] = round(enc[d], 4)
+                if d != sets[0]:
+                    row[f"encode_ratio_{d}"] = round(enc[d] / enc[sets[0]], 3)
             rows.append(row)
             print("  ".join(f"{key} {val}" for key, val in row.items()))
     peak = {}
