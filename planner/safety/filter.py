@@ -78,7 +78,7 @@ class SafetyFilter(Planner):
         table = ctx.action_set.table
         robot = np.asarray(obs.robot, dtype=float)
         nxt = unicycle_step(np.broadcast_to(robot, (len(table), 4)), table[:, 0], table[:, 1], spec.dt, spec.v_max)
-        gaps = self._agent_gaps(obs, nxt, info)
+        gaps = self._agent_gaps(obs, robot, nxt, info)
         junction = info.escape
         if junction is not None:  # driving through the junction, as the search saw it (planner/road/junction_gap.py)
             gaps = np.where(junction.escapes(nxt, np.ones(len(nxt))), np.maximum(gaps, 0.0), gaps)
@@ -88,7 +88,7 @@ class SafetyFilter(Planner):
             gaps = np.where(terms.offroad, np.minimum(gaps, terms.clearance - road.limit - 1e-9), gaps)
         return gaps
 
-    def _agent_gaps(self, obs: Observation, nxt: np.ndarray, info: PlanInfo) -> np.ndarray:
+    def _agent_gaps(self, obs: Observation, robot: np.ndarray, nxt: np.ndarray, info: PlanInfo) -> np.ndarray:
         spec = self.context.robot_spec
         table = self.context.action_set.table
         n = obs.n_agents
@@ -104,7 +104,7 @@ class SafetyFilter(Planner):
         discs = AgentDiscs.from_agents(obs.agent_kind, obs.agent_size, obs.agent_heading)
         braking = self.check.fault_gap(nxt, np.broadcast_to(pos1, (a, n, 2)), np.broadcast_to(vel, (a, n, 2)), discs,
                                        spec, obs.agent_kind)
-        sweep = self.check.sweep_gap(np.asarray(obs.robot, dtype=float), nxt, pos, discs, spec)  # turning in place too
+        sweep = self.check.sweep_gap(robot, nxt, pos, discs, spec)  # the action's own step, turning in place too
         return np.minimum(braking, sweep)
 
     @staticmethod

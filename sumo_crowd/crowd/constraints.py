@@ -159,7 +159,7 @@ def enforce(old: np.ndarray, proposed: np.ndarray, scene: Scene, dt: float, vehi
 
 def violations(old: np.ndarray, new: np.ndarray, scene: Scene, dt: float, vehicles: bool = False) -> np.ndarray:
     """(P,) bool: whose step breaks a limit (speed, wall, or a grown overlap above MAX_OVERLAP; with
-    ``vehicles`` also ending inside a vehicle body nearer than it began)."""
+    ``vehicles`` also ending inside a vehicle body, now or one step on, nearer than it began)."""
     bad = np.linalg.norm(new - old, axis=1) > MAX_STEP_SPEED * dt
     if vehicles and scene.vehicles.shape[1]:
         veh, valid = vehicle_bodies(scene, dt)
