@@ -13,10 +13,12 @@ the clearance shrunk by a margin that grows with the look-ahead time, ``margin0 
 * :meth:`BrakingCheck.time_to_collision`: driving on at the state's speed and heading, how long until the
   robot touches anyone (any agent, any fault), capped at ``ttc_horizon``.
 * :meth:`BrakingCheck.sweep_gap`: the step of an action itself, from the robot's pose to the next one,
-  through ``sweep_samples`` poses between them (heading and position interpolated), the agents held
-  where they are: a (pose, agent) pair counts where the robot's own motion has brought the gap below
-  the one it started with, so a robot that turns on the spot, which the braking test sees standing,
-  may not sweep its corner or side into someone beside it (the reports count that as robot at fault).
+  through ``sweep_samples`` poses between them (heading and position interpolated), twice: with the
+  agents held where they are, and with them walking on at constant velocity to the same instant. A
+  (pose, agent) pair counts where the robot's own motion has brought the gap below what it would be with
+  the robot held at its start pose (the reports' rule for "robot at fault", :mod:`sumo_crowd.episode.contact`),
+  so a robot that turns on the spot, which the braking test sees standing, may not sweep its corner or
+  side into someone beside it, nor into someone walking up to it.
 
 Vectorised over K states x roll-out steps x N agents (one footprint computation per call).
 """
@@ -114,23 +116,30 @@ class BrakingCheck:
         return np.where(counts, gaps, np.inf).min(axis=(1, 2))
 
     def sweep_gap(self, robot: np.ndarray, nxt: np.ndarray, agent_pos: np.ndarray, discs: AgentDiscs,
-                  spec: RobotSpec) -> np.ndarray:
+                  spec: RobotSpec, agent_vel: np.ndarray | None = None) -> np.ndarray:
         """(A,) smallest ``margin0``-reduced gap along each action's own step from the pose ``robot`` (4,) to
-        ``nxt`` (A, 4), agents (N, 2) held where they are, over the pairs whose gap the motion has shrunk
-        (see the module doc); +inf when none."""
+        ``nxt`` (A, 4), agents (N, 2) held where they are and, given ``agent_vel`` (N, 2), also walking on
+        at it, over the pairs whose gap the robot's motion has shrunk (see the module doc); +inf when none."""
         a, n = len(nxt), len(agent_pos)
         if n == 0 or a == 0:
             return np.full(a, np.inf)
-        start = footprint_gaps(np.asarray(robot, float)[None], np.asarray(agent_pos, float)[None], discs, spec)[0]
+        robot = np.asarray(robot, float)
+        agent_pos = np.asarray(agent_pos, float)
+        moves = [np.zeros_like(agent_pos)]
+        if agent_vel is not None and np.any(agent_vel):
+            moves.append(np.asarray(agent_vel, float) * spec.dt)
         turn = (nxt[:, 2] - robot[2] + np.pi) % (2.0 * np.pi) - np.pi
         out = np.full(a, np.inf)
         for f in np.arange(1, self.sweep_samples + 1) / self.sweep_samples:
             pose = np.array(nxt, dtype=float)
             pose[:, :2] = robot[None, :2] + f * (nxt[:, :2] - robot[None, :2])
             pose[:, 2] = robot[2] + f * turn
-            gaps = footprint_gaps(pose, np.broadcast_to(agent_pos, (a, n, 2)), discs, spec)
-            counted = np.where(gaps < start[None, :] - 1e-9, gaps - self.margin0, np.inf)
-            out = np.minimum(out, counted.min(axis=1))
+            for move in moves:
+                pos = agent_pos + f * move
+                held = footprint_gaps(robot[None], pos[None], discs, spec)[0]  # the robot kept still
+                gaps = footprint_gaps(pose, np.broadcast_to(pos, (a, n, 2)), discs, spec)
+                counted = np.where(gaps < held[None, :] - 1e-9, gaps - self.margin0, np.inf)
+                out = np.minimum(out, counted.min(axis=1))
         return out
 
     def time_to_collision(self, robot: np.ndarray, agent_pos: np.ndarray, agent_vel: np.ndarray,

@@ -63,3 +63,15 @@ def test_turning_on_the_spot_into_someone_beside_the_robot_is_unsafe():
     # far from everyone a turn is safe; the braking test alone saw all three as safe (the robot stands)
     assert CHECK.sweep_gap(robot, nxt, ped + [0.0, 2.0], peds(1), SPEC).min() > 0
     assert (CHECK.fault_gap(nxt, np.broadcast_to(ped, (3, 1, 2)), np.zeros((3, 1, 2)), peds(1), SPEC) == np.inf).all()
+
+
+def test_turning_into_someone_walking_up_to_the_robot_is_unsafe_though_it_clears_them_where_they_stand():
+    # a pedestrian 0.5 m beside the front half of the left side, walking at 1.5 m/s towards it: held where
+    # it is, the left turn leaves it more than the margin; walking on, the turn meets it. Standing still
+    # and turning away stay safe (the robot's own motion does not shrink that gap)
+    robot = np.array([0.0, 0.0, 0.0, 0.0])
+    ped = np.array([[0.6, 0.6 + 0.3 + 0.5]])
+    nxt = np.array([[0.0, 0.0, 0.35, 0.0], [0.0, 0.0, 0.0, 0.0], [0.0, 0.0, -0.35, 0.0]])
+    assert CHECK.sweep_gap(robot, nxt, ped, peds(1), SPEC).min() > 0
+    gaps = CHECK.sweep_gap(robot, nxt, ped, peds(1), SPEC, np.array([[0.0, -1.5]]))
+    assert gaps[0] < 0 and gaps[1] == np.inf and gaps[2] == np.inf
