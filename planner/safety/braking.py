@@ -125,9 +125,10 @@ class BrakingCheck:
             return np.full(a, np.inf)
         robot = np.asarray(robot, float)
         agent_pos = np.asarray(agent_pos, float)
-        moves = [np.zeros_like(agent_pos)]
+        moves = [None]  # the agents held: the robot-kept-still gaps are the same at every sample
         if agent_vel is not None and np.any(agent_vel):
             moves.append(np.asarray(agent_vel, float) * spec.dt)
+        start = footprint_gaps(robot[None], agent_pos[None], discs, spec)[0]
         turn = (nxt[:, 2] - robot[2] + np.pi) % (2.0 * np.pi) - np.pi
         out = np.full(a, np.inf)
         for f in np.arange(1, self.sweep_samples + 1) / self.sweep_samples:
@@ -135,8 +136,9 @@ class BrakingCheck:
             pose[:, :2] = robot[None, :2] + f * (nxt[:, :2] - robot[None, :2])
             pose[:, 2] = robot[2] + f * turn
             for move in moves:
-                pos = agent_pos + f * move
-                held = footprint_gaps(robot[None], pos[None], discs, spec)[0]  # the robot kept still
+                pos = agent_pos if move is None else agent_pos + f * move
+                # the gap with the robot kept still at its start pose
+                held = start if move is None else footprint_gaps(robot[None], pos[None], discs, spec)[0]
                 gaps = footprint_gaps(pose, np.broadcast_to(pos, (a, n, 2)), discs, spec)
                 counted = np.where(gaps < held[None, :] - 1e-9, gaps - self.margin0, np.inf)
                 out = np.minimum(out, counted.min(axis=1))

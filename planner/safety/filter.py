@@ -96,17 +96,16 @@ class SafetyFilter(Planner):
             return np.full(len(table), np.inf)
         pos = np.nan_to_num(np.asarray(obs.agent_pos, dtype=float)).reshape(n, 2)
         vel = np.nan_to_num(np.asarray(obs.agent_vel, dtype=float)).reshape(n, 2)
-        walk = vel  # the observed velocities (the sweep check's; the braking roll-out may follow lanes)
-        pos1 = pos + vel * spec.dt  # where the agents are when the action's step ends
+        pos1, roll = pos + vel * spec.dt, vel  # where the agents are when the action's step ends; roll-out velocity
         lane = self._lane_rollout(n, info)
         if lane is not None:  # the planner's predictor follows the lanes: its step and roll-out velocity
-            pos1, vel = lane
+            pos1, roll = lane
         a = len(table)
         discs = AgentDiscs.from_agents(obs.agent_kind, obs.agent_size, obs.agent_heading)
-        braking = self.check.fault_gap(nxt, np.broadcast_to(pos1, (a, n, 2)), np.broadcast_to(vel, (a, n, 2)), discs,
+        braking = self.check.fault_gap(nxt, np.broadcast_to(pos1, (a, n, 2)), np.broadcast_to(roll, (a, n, 2)), discs,
                                        spec, obs.agent_kind)
-        # the action's own step, turning in place too, against the agents held and walking on
-        sweep = self.check.sweep_gap(robot, nxt, pos, discs, spec, walk)
+        # the action's own step, turning in place too, against the agents held and walking on as observed
+        sweep = self.check.sweep_gap(robot, nxt, pos, discs, spec, vel)
         return np.minimum(braking, sweep)
 
     @staticmethod
