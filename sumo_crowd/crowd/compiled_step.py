@@ -10,8 +10,8 @@ import numpy as np
 from planner.compiled import jit
 from planner.road.drivable import DrivableMap
 from sumo_crowd.crowd.base import BODY_RADIUS, MAX_OVERLAP
-from sumo_crowd.crowd.constraints import SEPARATION_SWEEPS, SEPARATION_TARGET, vehicle_bodies
-from sumo_crowd.crowd.kernels import enforce_kernel, proposal_kernel
+from sumo_crowd.crowd.constraints import SEPARATION_SWEEPS, SEPARATION_TARGET
+from sumo_crowd.crowd.kernels import enforce_kernel, step_kernel
 
 
 @jit
@@ -38,7 +38,7 @@ def neighbours_kernel(pos, vel, k, radius):
     return npos, nvel, valid, index
 
 
-_NO_GRID = (np.zeros(4), 2, 2, 0.0, 0.0, 1.0)
+NO_GRID = (np.zeros(4), 2, 2, 0.0, 0.0, 1.0)
 
 
 def compilable(scene) -> bool:
@@ -57,24 +57,24 @@ def pack(scene) -> tuple:
     idx = scene.nbr_index
     share_on = idx is not None
     idx = np.full((p, k), -1, np.int64) if idx is None else np.ascontiguousarray(idx, dtype=np.int64)
-    grid = _NO_GRID if scene.walkable is None else scene.walkable.raster()
+    grid = NO_GRID if scene.walkable is None else scene.walkable.raster()
     return (_f64(scene.nbr_pos), _f64(scene.nbr_vel), np.ascontiguousarray(scene.nbr_valid, dtype=np.bool_), idx,
             share_on, _f64(scene.vehicles), np.ascontiguousarray(scene.veh_valid, dtype=np.bool_), *grid,
             scene.walkable is not None)
 
 
-def enforce(old, proposed, scene, dt: float, vehicles: bool = False, packed: tuple | None = None) -> np.ndarray:
+def enforce(old, proposed, scene, dt: float, vehicles: bool = False) -> np.ndarray:
     """:func:`sumo_crowd.crowd.constraints.enforce`, compiled."""
-    npos, nvel, nvalid, idx, share_on, _, _, flat, nx, ny, ox, oy, inv, walk = packed or pack(scene)
-    bodies, valid = vehicle_bodies(scene, dt)
-    return enforce_kernel(_f64(old), _f64(proposed), npos, nvel, nvalid, idx, share_on, _f64(bodies),
-                          np.ascontiguousarray(valid, dtype=np.bool_), bool(vehicles),
+    npos, nvel, nvalid, idx, share_on, veh, valid, flat, nx, ny, ox, oy, inv, walk = pack(scene)
+    return enforce_kernel(_f64(old), _f64(proposed), npos, nvel, nvalid, idx, share_on, veh, valid, bool(vehicles),
                           flat, nx, ny, ox, oy, inv, walk, float(dt), BODY_RADIUS, MAX_OVERLAP,
                           SEPARATION_TARGET, SEPARATION_SWEEPS)
 
 
-def propose(state, scene, dt: float, prm: np.ndarray, vehicles: bool, packed: tuple) -> np.ndarray:
-    """The social force step's proposed positions (before the limits), compiled."""
-    npos, _, nvalid, _, _, veh, vvalid, flat, nx, ny, ox, oy, inv, walk = packed
-    return proposal_kernel(_f64(state.pos), _f64(state.vel), _f64(state.goal), _f64(state.v0), npos, nvalid, veh,
-                           vvalid, bool(vehicles), flat, nx, ny, ox, oy, inv, walk, prm, float(dt), BODY_RADIUS)
+def step(state, scene, dt: float, prm: np.ndarray, vehicles: bool, clear: bool) -> tuple[np.ndarray, np.ndarray]:
+    """The social force step (``vehicles``: the vehicle terms; ``clear``: the vehicle limit), compiled ->
+    (new positions, velocities)."""
+    npos, nvel, nvalid, idx, share_on, veh, vvalid, flat, nx, ny, ox, oy, inv, walk = pack(scene)
+    return step_kernel(_f64(state.pos), _f64(state.vel), _f64(state.goal), _f64(state.v0), npos, nvel, nvalid, idx,
+                       share_on, veh, vvalid, bool(vehicles), bool(clear), flat, nx, ny, ox, oy, inv, walk, prm,
+                       float(dt), BODY_RADIUS, MAX_OVERLAP, SEPARATION_TARGET, SEPARATION_SWEEPS)

@@ -284,10 +284,28 @@ def _violations(old, new, nbr_pos, nbr_vel, nbr_valid, nbr_index, veh, veh_valid
 
 
 @jit
-def enforce_kernel(old, proposed, nbr_pos, nbr_vel, nbr_valid, nbr_index, share_on, veh, veh_valid, vehicles, flat,
-                   nx, ny, ox, oy, inv, has_walk, dt, radius, max_overlap, target, sweeps):
-    """:func:`sumo_crowd.crowd.constraints.enforce`: -> the new positions (P, 2). ``veh``, ``veh_valid``:
-    the bodies to keep clear of (:func:`sumo_crowd.crowd.constraints.vehicle_bodies`)."""
+def _bodies(veh, veh_valid, dt):
+    """:func:`sumo_crowd.crowd.constraints.vehicle_bodies` (the same operations in the same order)."""
+    p, v = veh_valid.shape
+    out = np.empty((p, 2 * v, 6))
+    valid = np.empty((p, 2 * v), np.bool_)
+    for i in range(p):
+        for j in range(v):
+            out[i, j, :] = veh[i, j, :]
+            out[i, v + j, :] = veh[i, j, :]
+            step = dt * veh[i, j, 3]
+            out[i, v + j, 0] += step * math.cos(veh[i, j, 2])
+            out[i, v + j, 1] += step * math.sin(veh[i, j, 2])
+            valid[i, j] = valid[i, v + j] = veh_valid[i, j]
+    return out, valid
+
+
+@jit
+def enforce_kernel(old, proposed, nbr_pos, nbr_vel, nbr_valid, nbr_index, share_on, vehicles_now, valid_now,
+                   vehicles, flat, nx, ny, ox, oy, inv, has_walk, dt, radius, max_overlap, target, sweeps):
+    """:func:`sumo_crowd.crowd.constraints.enforce`: -> the new positions (P, 2). The bodies to keep
+    clear of are the vehicles now and one step on (:func:`_bodies`)."""
+    veh, veh_valid = _bodies(vehicles_now, valid_now, dt)
     p = old.shape[0]
     new = proposed.copy()
     _clamp(old, new, dt)
@@ -385,18 +403,12 @@ def proposal_kernel(pos, vel, goal, v0, nbr_pos, nbr_valid, veh, veh_valid, vehi
 
 
 @jit
-def lines_walkable(start, end, n, min_clear, flat, nx, ny, ox, oy, inv):
-    """(P,) whether every one of ``n`` evenly spaced points on each segment start -> end has clearance
-    >= ``min_clear``."""
-    p = start.shape[0]
-    out = np.ones(p, np.bool_)
-    for i in range(p):
-        for m in range(n):
-            t = m / (n - 1)
-            x = start[i, 0] + t * (end[i, 0] - start[i, 0])
-            y = start[i, 1] + t * (end[i, 1] - start[i, 1])
-            if not _clear(flat, nx, ny, ox, oy, inv, x, y) >= min_clear:
-                out[i] = False
-                break
-    return out
-
+def step_kernel(pos, vel, goal, v0, nbr_pos, nbr_vel, nbr_valid, nbr_index, share_on, veh, veh_valid, vehicles, clear,
+                flat, nx, ny, ox, oy, inv, has_walk, prm, dt, radius, max_overlap, target, sweeps):
+    """The whole step in one call: :func:`proposal_kernel`, then :func:`enforce_kernel` (``clear``: its
+    vehicle limit) -> (new positions (P, 2), velocities: the displacement over dt)."""
+    proposed = proposal_kernel(pos, vel, goal, v0, nbr_pos, nbr_valid, veh, veh_valid, vehicles, flat, nx, ny, ox, oy,
+                               inv, has_walk, prm, dt, radius)
+    new = enforce_kernel(pos, proposed, nbr_pos, nbr_vel, nbr_valid, nbr_index, share_on, veh, veh_valid, clear, flat,
+                         nx, ny, ox, oy, inv, has_walk, dt, radius, max_overlap, target, sweeps)
+    return new, (new - pos) / dt

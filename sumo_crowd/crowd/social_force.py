@@ -141,10 +141,7 @@ class SocialForce(CrowdModel):
     def step(self, state: CrowdState, scene: Scene, dt: float) -> tuple[np.ndarray, np.ndarray]:
         p = self.params
         if self.compiled and compiled_step.compilable(scene):
-            packed = compiled_step.pack(scene)
-            proposed = compiled_step.propose(state, scene, dt, self._prm, self.vehicles, packed)
-            new = compiled_step.enforce(state.pos, proposed, scene, dt, self.vehicles and p.veh_clear, packed)
-            return new, (new - state.pos) / dt
+            return compiled_step.step(state, scene, dt, self._prm, self.vehicles, self.vehicles and p.veh_clear)
         # the driving term relaxes exactly (v -> v_desired with time constant tau: stable at any dt), the
         # interaction forces by explicit Euler
         v_des = forces.desired_velocity(state.pos, state.goal, state.v0)

@@ -71,8 +71,8 @@ def test_compiled_limits_match_numpy_with_pushes_and_reverts():
 
 
 def test_compiled_neighbours_and_line_checks_match_numpy():
-    from sumo_crowd.crowd import kernels
     from sumo_crowd.worlds.sumo.pedestrians import neighbours
+    from sumo_crowd.worlds.sumo.walk_kernels import line_clear
 
     rng = np.random.default_rng(5)
     pos, vel = rng.uniform(-12, 12, (40, 2)), rng.normal(0, 1, (40, 2))
@@ -84,5 +84,6 @@ def test_compiled_neighbours_and_line_checks_match_numpy():
     start, end = rng.uniform(-10, 10, (50, 2)), rng.uniform(-10, 10, (50, 2))
     line = start[:, None] + np.linspace(0, 1, 12)[None, :, None] * (end - start)[:, None]
     want = (CORRIDOR.clearance_at(line) >= 0.2).all(axis=1)
-    np.testing.assert_array_equal(kernels.lines_walkable(start, end, 12, 0.2, *CORRIDOR.raster()), want)
+    got = [line_clear(*a, *b, 12, 0.2, *CORRIDOR.raster()) for a, b in zip(start.tolist(), end.tolist())]
+    np.testing.assert_array_equal(got, want)
     assert want.any() and not want.all()

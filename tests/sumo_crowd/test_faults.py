@@ -325,7 +325,10 @@ def test_an_interrupted_write_leaves_files_without_their_mark_and_the_next_run_r
 def test_ctrl_c_on_a_batch_exits_cleanly_and_resume_finishes_it(tmp_path):
     out = tmp_path / "res"
     script = textwrap.dedent(f"""
-        import sys
+        import signal, sys
+        # Ctrl-C's disposition in a terminal: a suite run in the background (nohup, `cmd &`) would hand
+        # this process an ignored SIGINT, which Python keeps ignored
+        signal.signal(signal.SIGINT, signal.default_int_handler)
         sys.path.insert(0, {str(HERE)!r}); sys.path.insert(0, {str(ROOT)!r})
         import batch_fakes as bf
         from sumo_crowd.batch import BatchConfig, run_batch

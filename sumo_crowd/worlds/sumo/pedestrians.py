@@ -27,8 +27,9 @@ from typing import Callable
 
 import numpy as np
 
-from sumo_crowd.crowd import compiled_step, kernels
+from sumo_crowd.crowd import compiled_step
 from sumo_crowd.crowd.base import CrowdModel, CrowdState, Scene, nearest_neighbours
+from sumo_crowd.worlds.sumo import walk_kernels
 from sumo_crowd.worlds.sumo.walk_paths import walk_geometry
 
 KEEP_ROUTE = 3
@@ -97,14 +98,18 @@ class SumoPedestrians:
         self.model = model
         self.geometry = walk_geometry(net_file)
         self.walkable = self.geometry.walkable
+        self._grid = (*self.walkable.raster(), True) if self.walkable is not None else (*compiled_step.NO_GRID, False)
         self.dt = control_dt
         self.n_sub = n_sub
-        self._vel: dict[str, np.ndarray] = {}
-        self._pos: dict[str, np.ndarray] = {}  # where the model put each walker it drives (the truth)
         self._v0: dict[str, float] = {}
-        self._route: dict[str, list] = {}  # pid -> [waypoints, index of the next one]
+        self._route: dict[str, int | None] = {}  # pid -> its walk's row in _walks (None: no walk)
+        self._wp = np.zeros((0, 2))  # every walk's waypoints, end to end
+        self._walks = np.zeros((0, 3), np.int64)  # per walk: start and count in _wp, index of the next one
         self._sizes: dict[str, tuple[float, float]] = {}  # vehicle id -> (length, width)
-        self._plan: tuple = ((), None, None)  # (ids, positions now, at the control step's end)
+        self._all_valid: dict[int, np.ndarray] = {}  # V -> (1, V) all True: the vehicles' valid mask
+        self._row_of: dict[str, int] = {}  # the walkers the model drives -> their rows in _out
+        self._out: tuple = (None, None)  # the model's last (positions, velocities): the walkers' truth
+        self._plan: tuple = ((), [])  # (ids, [their positions at each sub-step of the control step])
         self._k = 0
         self.api: SumoPersonApi | None = None
 
@@ -114,44 +119,20 @@ class SumoPedestrians:
         self._sizes = {}
 
     # ---------------------------------------------------------------------------------------------
-    def _walk(self, pid: str, xy: np.ndarray) -> list | None:
-        """[waypoints, next index] of a person on a walk (built at first sight), None otherwise."""
-        if pid not in self._route:
-            stage = self.api.person_stage(pid)
-            if stage.type != WALKING:
-                return None
-            wps = self.geometry.waypoints(tuple(stage.edges), xy, float(stage.arrivalPos))
-            self._route[pid] = [wps, 0] if wps else None
-        return self._route[pid]
-
-    def _goal(self, pid: str, xy: np.ndarray) -> tuple | None:
-        """(the next waypoint, the one after it or None) of the local goal (see the module doc; the
-        line check is batched in :meth:`_goals`); None when SUMO should finish the walk."""
-        walk = self._walk(pid, xy)
-        if walk is None:
-            return None
-        wps, i = walk
-        last = len(wps) - 1
-        x, y = float(xy[0]), float(xy[1])
-        while i < last and min(math.hypot(wps[i][0] - x, wps[i][1] - y),
-                               math.hypot(wps[i + 1][0] - x, wps[i + 1][1] - y)) < REACH_M:
-            i += 1
-        walk[1] = i
-        if i == last:
-            return None if math.hypot(wps[i][0] - x, wps[i][1] - y) < RELEASE_M else (wps[i], None)
-        return wps[i], wps[i + 1]
-
-    def _goals(self, pos: np.ndarray, nexts: list, aheads: list) -> np.ndarray:
-        """(P, 2) local goals: the waypoint after next where the straight line there is walkable."""
-        goals = np.array(nexts, float)
-        has = [j for j, a in enumerate(aheads) if a is not None]
-        if not has or self.walkable is None:
-            return goals
-        ahead = np.array([aheads[j] for j in has], float)
-        ok = kernels.lines_walkable(np.ascontiguousarray(pos[has]), ahead, LINE_POINTS, LINE_CLEARANCE_M,
-                                    *self.walkable.raster())
-        goals[np.array(has)[ok]] = ahead[ok]
-        return goals
+    def _walk(self, pid: str, xy: np.ndarray) -> int | None:
+        """The row of a person's walk in the walk table (built at first sight;
+        :mod:`~sumo_crowd.worlds.sumo.walk_kernels`), None when it is not on a walk."""
+        stage = self.api.person_stage(pid)
+        if stage.type != WALKING:
+            return None  # asked again at its next sight
+        wps = self.geometry.waypoints(tuple(stage.edges), xy, float(stage.arrivalPos))
+        walk = None
+        if wps:
+            walk = len(self._walks)
+            self._walks = np.concatenate([self._walks, np.array([[len(self._wp), len(wps), 0]], np.int64)])
+            self._wp = np.concatenate([self._wp, np.array(wps, float).reshape(-1, 2)])
+        self._route[pid] = walk
+        return walk
 
     def _vehicles(self, robot) -> np.ndarray:
         """(1, V, 6) the robot (its real footprint and velocity) and SUMO's cars."""
@@ -178,68 +159,83 @@ class SumoPedestrians:
         """Read the persons, step the model over one control step; :meth:`place` then plays it out."""
         a = self.api
         self._k = 0
-        ids, goals, pos, vel, v0 = [], [], [], [], []
+        ids, pos, walks = [], [], []
+        routes, row_of = self._route, self._row_of
+        out_pos, out_vel = self._out
         for pid in a.person_ids():
-            mine = self._pos.get(pid)
-            xy = mine if mine is not None else np.asarray(a.person_position(pid), float)
-            local = self._goal(pid, xy)
-            if local is None:
-                self._vel.pop(pid, None)
-                self._pos.pop(pid, None)
-                if self._route.get(pid) is not None:  # at its arrival point: the walk ends here
-                    a.person_remove(pid)
-                    del self._route[pid]
+            j = row_of.get(pid)
+            xy = out_pos[j] if j is not None else np.asarray(a.person_position(pid), float)
+            walk = routes[pid] if pid in routes else self._walk(pid, xy)
+            if walk is None:  # not on a walk: SUMO moves it
+                row_of.pop(pid, None)
                 continue
-            if pid not in self._v0:
-                self._v0[pid] = float(min(max(a.person_max_speed(pid), 0.5), 2.0))
-            v = self._vel.get(pid)
-            if v is None:
-                h = math.radians(90.0 - a.person_angle(pid))
-                v = a.person_speed(pid) * np.array([math.cos(h), math.sin(h)])
             ids.append(pid)
-            goals.append(local)
             pos.append(xy)
-            vel.append(v)
-            v0.append(self._v0[pid])
+            walks.append(walk)
         if not ids:
-            self._plan = ((), None, None)
+            self._plan = ((), [])
             return
-        pos, vel = np.array(pos), np.array(vel)
-        state = CrowdState(pos, vel, self._goals(pos, [g[0] for g in goals], [g[1] for g in goals]), np.array(v0))
+        pos = np.array(pos)
+        # the local goal: the waypoint after next where the straight line there is walkable
+        goals, done, n_done = walk_kernels.local_goals(pos, self._wp, self._walks, np.array(walks, np.int64), REACH_M,
+                                                       RELEASE_M, LINE_POINTS, LINE_CLEARANCE_M, *self._grid)
+        if n_done:  # at its arrival point: the walk ends here
+            for j in np.flatnonzero(done).tolist():
+                pid = ids[j]
+                row_of.pop(pid, None)
+                a.person_remove(pid)
+                del routes[pid]
+            keep = ~done
+            ids = [pid for pid, k in zip(ids, keep.tolist()) if k]
+            pos, goals = pos[keep], goals[keep]
+            if not ids:
+                self._plan = ((), [])
+                return
+        vel, v0 = [], []
+        speeds = self._v0
+        for pid in ids:
+            if pid not in speeds:
+                speeds[pid] = float(min(max(a.person_max_speed(pid), 0.5), 2.0))
+            j = row_of.get(pid)
+            if j is None:
+                h = math.radians(90.0 - a.person_angle(pid))
+                vel.append(a.person_speed(pid) * np.array([math.cos(h), math.sin(h)]))
+            else:
+                vel.append(out_vel[j])
+            v0.append(speeds[pid])
+        vel = np.array(vel)
+        state = CrowdState(pos, vel, goals, np.array(v0))
         nb = neighbours(pos, vel, K_NEIGHBOURS)
         veh = self._vehicles(robot)
-        scene = Scene(nb[0], nb[1], nb[2], veh, np.ones(veh.shape[:2], bool), nb[3], self.walkable)
+        valid = self._all_valid.get(veh.shape[1])
+        if valid is None:
+            valid = self._all_valid[veh.shape[1]] = np.ones(veh.shape[:2], bool)
+        scene = Scene(nb[0], nb[1], nb[2], veh, valid, nb[3], self.walkable)
         new, new_vel = self.model.step(state, scene, self.dt)
-        self._vel = dict(zip(ids, new_vel))
-        self._pos = dict(zip(ids, new))
-        self._plan = (tuple(ids), pos, new)
+        self._row_of = {pid: j for j, pid in enumerate(ids)}
+        self._out = (np.ascontiguousarray(new, dtype=float), np.ascontiguousarray(new_vel, dtype=float))
+        # linear between the plan's ends, sub-step k of n at k / n of the way
+        self._plan = (tuple(ids), walk_kernels.substeps(pos, self._out[0], self.n_sub).tolist())
 
     def patch(self, frame) -> None:
         """Write the model's positions and velocities of the walkers it drives into a Frame (in place)."""
-        mine, vel = self._pos, self._vel
-        if not mine:
+        row_of = self._row_of
+        if not row_of:
             return
-        for i, aid in enumerate(frame.ids):
-            p = mine.get(aid)
-            if p is not None:
-                frame.pos[i] = p
-                v = vel[aid]
-                frame.vel[i] = v
-                if v[0] or v[1]:
-                    frame.heading[i] = math.atan2(v[1], v[0])
+        rows = [i for i, aid in enumerate(frame.ids) if aid in row_of]
+        if rows:
+            walk_kernels.patch_rows(frame.pos, frame.vel, frame.heading, np.array(rows, np.int64),
+                                    np.array([row_of[frame.ids[i]] for i in rows], np.int64), *self._out)
 
     def place(self) -> None:
-        """Put every planned person where it is at the coming sub-step (linear between the plan's ends)."""
-        ids = self._plan[0]
+        """Put every planned person where the plan has it at the coming sub-step."""
+        ids, at = self._plan
         if not ids or self._k >= self.n_sub:
             return
         self._k += 1
-        _, old, new = self._plan
-        at = old + (new - old) * (self._k / self.n_sub)
         move = self.api.person_move_to_xy
-        for pid, (x, y) in zip(ids, at.tolist()):
+        for pid, (x, y) in zip(ids, at[self._k - 1]):
             try:
                 move(pid, "", x, y, NATURAL_ANGLE, KEEP_ROUTE, MATCH_THRESHOLD)
             except Exception:  # no place on its route near there: SUMO walks it this step
-                self._vel.pop(pid, None)
-                self._pos.pop(pid, None)
+                self._row_of.pop(pid, None)

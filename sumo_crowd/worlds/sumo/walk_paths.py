@@ -76,6 +76,7 @@ class WalkGeometry:
                         self.sidewalk[edge.getID()] = shape
                         self.ends[edge.getID()] = (edge.getFromNode().getID(), edge.getToNode().getID())
         self.walkable = DrivableMap.from_shapes(lanes, polygons, resolution=WALKABLE_RESOLUTION) if lanes else None
+        self._legs: dict[tuple[str, str, str], list[np.ndarray]] = {}  # (edge, next edge, node) -> waypoints
 
     # ---------------------------------------------------------------------------------------------
     def _end_at(self, edge: str, node: str) -> np.ndarray:
@@ -128,8 +129,11 @@ class WalkGeometry:
             if not shared:
                 continue  # not adjacent: SUMO's route is odd here; aim straight on
             node = min(shared, key=lambda n: np.linalg.norm(self.node_xy[n] - (out[-1] if out else start)))
-            a, b = self._end_at(e, node), self._end_at(nxt, node)
-            out += [a, *self.through_junction(node, a, b), b]
+            leg = self._legs.get((e, nxt, node))
+            if leg is None:  # a leg depends on its two edges and junction only: built once per network
+                a, b = self._end_at(e, node), self._end_at(nxt, node)
+                leg = self._legs[(e, nxt, node)] = [a, *self.through_junction(node, a, b), b]
+            out += leg
         out.append(point_at(self.sidewalk[edges[-1]], arrival_pos))
         return out
 
