@@ -111,7 +111,7 @@ def main() -> None:
         for n, (sc, seed) in enumerate((sc, seed) for sc in scenarios for seed in seeds):
             order = ("striping", "reactive") if n % 2 == 0 else ("reactive", "striping")
             rows.append(_pair(sc, seed, order, args.steps))
-    result = _summary(rows, scenarios, args)
+    result = _summary(rows, scenarios, seeds, args)
     print("RESULT " + json.dumps(result))
 
 
@@ -126,9 +126,8 @@ def _pair(sc: str, seed: int, order: tuple, steps: int) -> dict:
     return r
 
 
-def _summary(rows: list[dict], scenarios: list[str], args) -> dict:
-    result = {"steps": args.steps, "seeds": [r["seed"] for r in rows if r["scenario"] == scenarios[0]],
-              "ratio": float(np.median([r["ratio"] for r in rows]))}
+def _summary(rows: list[dict], scenarios: list[str], seeds: list[int], args) -> dict:
+    result = {"steps": args.steps, "seeds": seeds, "ratio": float(np.median([r["ratio"] for r in rows]))}
     for w in ("striping", "reactive"):
         steps = sum(r[f"{w}_ped_steps"] for r in rows)
         result[w] = {"max_step_speed": max(r[f"{w}_max_speed"] for r in rows),

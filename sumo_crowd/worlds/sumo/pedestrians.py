@@ -222,10 +222,15 @@ class SumoPedestrians:
         row_of = self._row_of
         if not row_of:
             return
-        rows = [i for i, aid in enumerate(frame.ids) if aid in row_of]
+        rows, src = [], []  # the Frame's rows of the model's walkers, and their rows in its output
+        for i, aid in enumerate(frame.ids):
+            j = row_of.get(aid)
+            if j is not None:
+                rows.append(i)
+                src.append(j)
         if rows:
             walk_kernels.patch_rows(frame.pos, frame.vel, frame.heading, np.array(rows, np.int64),
-                                    np.array([row_of[frame.ids[i]] for i in rows], np.int64), *self._out)
+                                    np.array(src, np.int64), *self._out)
 
     def place(self) -> None:
         """Put every planned person where the plan has it at the coming sub-step."""
